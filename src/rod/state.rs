@@ -1,0 +1,222 @@
+//! The rod's state as bytes, for FMU states that outlive the process.
+//!
+//! Layout (little endian): the parameters, the scalar state, the outputs and their rates, then the
+//! four nodal arrays. The caller (the FMU instance) adds a version and a checksum around it; here
+//! every read is bounds-checked and every decoded value is validated before anything is changed,
+//! so a truncated or foreign byte string leaves the rod untouched.
+
+use super::kernel::Lattice;
+use super::{Grid, Material, Outputs, Peaks, Rod, RodParams, Scalars, STATIONS};
+use std::fmt;
+
+/// A byte string that is not a state of this rod.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StateError(String);
+
+impl fmt::Display for StateError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for StateError {}
+
+struct Reader<'a> {
+    bytes: &'a [u8],
+}
+
+impl Reader<'_> {
+    fn take<const K: usize>(&mut self) -> Result<[u8; K], StateError> {
+        match self.bytes.split_first_chunk::<K>() {
+            Some((head, rest)) => {
+                self.bytes = rest;
+                Ok(*head)
+            }
+            None => Err(StateError(format!(
+                "rod state is truncated: {} bytes left where {K} were expected",
+                self.bytes.len()
+            ))),
+        }
+    }
+
+    fn f64(&mut self) -> Result<f64, StateError> {
+        Ok(f64::from_le_bytes(self.take::<8>()?))
+    }
+
+    fn u64(&mut self) -> Result<u64, StateError> {
+        Ok(u64::from_le_bytes(self.take::<8>()?))
+    }
+
+    fn outputs(&mut self) -> Result<Outputs, StateError> {
+        let mut o = Outputs {
+            head_acceleration: self.f64()?,
+            head_velocity: self.f64()?,
+            compression: self.f64()?,
+            ..Outputs::default()
+        };
+        for s in o.stress.iter_mut() {
+            *s = self.f64()?;
+        }
+        Ok(o)
+    }
+}
+
+fn put_f64(out: &mut Vec<u8>, x: f64) {
+    out.extend_from_slice(&x.to_le_bytes());
+}
+
+fn put_outputs(out: &mut Vec<u8>, o: &Outputs) {
+    for x in [o.head_acceleration, o.head_velocity, o.compression] {
+        put_f64(out, x);
+    }
+    for &s in &o.stress {
+        put_f64(out, s);
+    }
+}
+
+/// Bytes of the encoded state of a rod with `nodes` nodes.
+fn encoded_len(nodes: usize) -> usize {
+    // params (5 f64 + material and cells as u64), scalars (1 u64 + 13 f64),
+    // outputs and rates (2 x (3 + STATIONS)), lattice (4 x nodes).
+    8 * (7 + 14 + 2 * (3 + STATIONS) + 4 * nodes)
+}
+
+impl Rod {
+    /// Appends the whole state, parameters included, to `out`.
+    pub fn encode_state(&self, out: &mut Vec<u8>) {
+        out.reserve(encoded_len(self.grid.nodes));
+        let p = &self.params;
+        for x in [p.length, p.density, p.youngs_modulus, p.viscosity] {
+            put_f64(out, x);
+        }
+        out.extend_from_slice(&(p.material as u64).to_le_bytes());
+        out.extend_from_slice(&u64::from(p.cells).to_le_bytes());
+        put_f64(out, 0.0); // reserved for the next materials' extra constant
+
+        let s = &self.st;
+        out.extend_from_slice(&s.step.to_le_bytes());
+        for x in [
+            s.time,
+            s.seg_t0,
+            s.seg_v0,
+            s.seg_g0,
+            s.slope,
+            s.compression,
+            s.peaks.head_acceleration,
+            s.peaks.head_acceleration_time,
+            s.peaks.compressive_stress,
+            s.peaks.compressive_stress_position,
+            s.peaks.compressive_stress_time,
+            s.max_abs_stress,
+            0.0, // reserved
+        ] {
+            put_f64(out, x);
+        }
+        put_outputs(out, &self.outputs);
+        put_outputs(out, &self.rates);
+        for arr in [&self.cur.a, &self.cur.s, &self.cur.v, &self.cur.sig] {
+            for &x in arr.iter() {
+                put_f64(out, x);
+            }
+        }
+    }
+
+    /// Replaces the state with one encoded by [`Rod::encode_state`] of a rod with the same fixed
+    /// parameters (length, density, modulus, material, cells); the viscosity, being tunable, is
+    /// taken from the state. On error the rod is unchanged.
+    pub fn decode_state(&mut self, bytes: &[u8]) -> Result<(), StateError> {
+        let mut r = Reader { bytes };
+        let length = r.f64()?;
+        let density = r.f64()?;
+        let youngs_modulus = r.f64()?;
+        let viscosity = r.f64()?;
+        let material_index = r.u64()?;
+        let cells = r.u64()?;
+        let _reserved = r.f64()?;
+        let material = i64::try_from(material_index)
+            .ok()
+            .and_then(Material::from_index)
+            .ok_or_else(|| StateError(format!("rod state has unknown material {material_index}")))?;
+        let cells = u32::try_from(cells)
+            .map_err(|_| StateError(format!("rod state has {cells} cells")))?;
+        let params = RodParams {
+            length,
+            density,
+            youngs_modulus,
+            viscosity,
+            material,
+            cells,
+        };
+        let p = &self.params;
+        let fixed_same = params.length.to_bits() == p.length.to_bits()
+            && params.density.to_bits() == p.density.to_bits()
+            && params.youngs_modulus.to_bits() == p.youngs_modulus.to_bits()
+            && params.material == p.material
+            && params.cells == p.cells;
+        if !fixed_same {
+            return Err(StateError(format!(
+                "rod state was saved with other fixed parameters ({params:?}) than this rod's ({p:?})"
+            )));
+        }
+        params
+            .validate()
+            .map_err(|e| StateError(format!("rod state has invalid parameters: {e}")))?;
+        let expected = encoded_len(self.grid.nodes);
+        if bytes.len() != expected {
+            return Err(StateError(format!(
+                "rod state has {} bytes, expected {expected}",
+                bytes.len()
+            )));
+        }
+
+        let step = r.u64()?;
+        let mut f = [0.0; 13];
+        for x in f.iter_mut() {
+            *x = r.f64()?;
+        }
+        let st = Scalars {
+            step,
+            time: f[0],
+            seg_t0: f[1],
+            seg_v0: f[2],
+            seg_g0: f[3],
+            slope: f[4],
+            compression: f[5],
+            peaks: Peaks {
+                head_acceleration: f[6],
+                head_acceleration_time: f[7],
+                compressive_stress: f[8],
+                compressive_stress_position: f[9],
+                compressive_stress_time: f[10],
+            },
+            max_abs_stress: f[11],
+        };
+        let outputs = r.outputs()?;
+        let rates = r.outputs()?;
+        let nodes = self.grid.nodes;
+        let mut lat = Lattice::at_rest(nodes);
+        for arr in [&mut lat.a, &mut lat.s, &mut lat.v, &mut lat.sig] {
+            for x in arr.iter_mut() {
+                *x = r.f64()?;
+            }
+        }
+        if !(f.iter().all(|x| x.is_finite()) && lat.is_finite()) {
+            return Err(StateError("rod state holds non-finite numbers".into()));
+        }
+        let grid = Grid::new(&params);
+        if !(st.time >= 0.0 && (st.time - grid.grid_time(step)).abs() <= 1.01 * grid.dt) {
+            return Err(StateError(format!(
+                "rod state time {} s does not match its grid step {step}",
+                st.time
+            )));
+        }
+
+        self.params = params;
+        self.grid = grid;
+        self.cur = lat;
+        self.st = st;
+        self.outputs = outputs;
+        self.rates = rates;
+        Ok(())
+    }
+}
