@@ -1,0 +1,97 @@
+//! `cargo xtask test` and `cargo xtask demo`.
+
+use std::process::Command;
+
+use crate::fmu::{self, Fmus};
+use crate::shell::{ensure_cargo_zigbuild, ensure_debian_packages, ensure_venv, run, Ctx, Timings};
+
+/// libclang for the `fmi` crate's bindgen (host tests only; the FMUs never need it) and valgrind
+/// for the memory checks.
+const DEBIAN_PACKAGES: &[&str] = &["libclang-dev", "valgrind"];
+
+/// Tells the host tests where the packaged FMUs are, and that missing ones are a failure.
+fn with_fmus<'a>(cmd: &'a mut Command, ctx: &Ctx, fmus: &Fmus) -> &'a mut Command {
+    cmd.env("VISCOELASTIC_SPINE_FMU2", &fmus.fmi2)
+        .env("VISCOELASTIC_SPINE_FMU3", &fmus.fmi3)
+        .env("VISCOELASTIC_SPINE_REQUIRE_FMUS", "1")
+        .env("PATH", ctx.path_with_venv())
+}
+
+pub fn test(ctx: &Ctx) -> Result<(), String> {
+    let mut timings = Timings::default();
+    let result = test_steps(ctx, &mut timings);
+    timings.print();
+    result
+}
+
+fn test_steps(ctx: &Ctx, timings: &mut Timings) -> Result<(), String> {
+    timings.step(
+        "prerequisites (Debian packages, Python venv, cargo-zigbuild)",
+        || {
+            ensure_debian_packages(DEBIAN_PACKAGES)?;
+            ensure_venv(ctx)?;
+            ensure_cargo_zigbuild(ctx)
+        },
+    )?;
+    timings.step("cargo fmt --all --check", || {
+        run(&mut ctx.cargo(["fmt", "--all", "--check"]))
+    })?;
+    timings.step(
+        "cargo clippy --workspace --all-targets -- -D warnings",
+        || {
+            run(&mut ctx.cargo([
+                "clippy",
+                "--workspace",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ]))
+        },
+    )?;
+    let fmus = timings.step("build the FMUs (cargo xtask fmu)", || fmu::build(ctx))?;
+    timings.step("cargo test --workspace", || {
+        run(with_fmus(
+            &mut ctx.cargo(["test", "--workspace"]),
+            ctx,
+            &fmus,
+        ))
+    })?;
+    timings.step("cargo doc --no-deps --workspace (warnings denied)", || {
+        run(ctx
+            .cargo(["doc", "--no-deps", "--workspace"])
+            .env("RUSTDOCFLAGS", "-D warnings"))
+    })?;
+    timings.step("pytest tests/python", || {
+        run(with_fmus(
+            Command::new(ctx.venv_python())
+                .args(["-m", "pytest", "-ra", "tests/python"])
+                .current_dir(&ctx.root),
+            ctx,
+            &fmus,
+        ))
+    })?;
+    println!();
+    println!("all checks passed");
+    Ok(())
+}
+
+pub fn demo(ctx: &Ctx) -> Result<(), String> {
+    let mut timings = Timings::default();
+    let fmus = timings.step("build the FMUs (cargo xtask fmu)", || fmu::build(ctx))?;
+    let out = ctx.target.join("demo");
+    timings.step("the paper's 4.5 g ramp through both FMUs (fmpy)", || {
+        run(Command::new(ctx.venv_python())
+            .arg(ctx.root.join("xtask").join("demo.py"))
+            .arg("--fmu2")
+            .arg(&fmus.fmi2)
+            .arg("--fmu3")
+            .arg(&fmus.fmi3)
+            .arg("--out")
+            .arg(&out)
+            .env("MPLBACKEND", "Agg")
+            .current_dir(&ctx.root))
+    })?;
+    timings.print();
+    Ok(())
+}
