@@ -1,1 +1,74 @@
-fn main() {}
+//! Core throughput: nanoseconds per cell update (one node advanced by one internal step, with
+//! both characteristic pairs, the compression and the peaks), for N = 10 ... 10000, elastic and
+//! Maxwell, portable and AVX2 kernels. Prints a table; asserts nothing about speed.
+//!
+//! Run: `cargo bench --bench rod` (add `-- --quick` for a short run).
+
+#![allow(clippy::expect_used)]
+
+use std::hint::black_box;
+use std::time::Instant;
+use viscoelastic_spine::rod::{Kernel, Material, Rod, RodParams};
+
+/// Median of `reps` timings of `steps` internal steps, in ns per cell update.
+fn ns_per_cell_update(params: RodParams, kernel: Kernel, steps: u64, reps: usize) -> f64 {
+    let mut rod = Rod::new(params).expect("valid parameters");
+    rod.set_kernel(kernel);
+    rod.set_input(9.80665 * 4.5, 0.0).expect("finite input");
+    let dt = params.internal_step_size();
+    let nodes = f64::from(params.cells + 1);
+    // Warm up caches and the branch predictor.
+    rod.advance(dt * steps as f64 / 4.0).expect("finite step");
+    let mut samples: Vec<f64> = (0..reps)
+        .map(|_| {
+            let start = Instant::now();
+            // One communication step spanning `steps` internal steps: the per-step work is
+            // what is measured, not the per-communication-point work.
+            rod.advance(black_box(dt * steps as f64))
+                .expect("finite step");
+            let ns = start.elapsed().as_nanos() as f64;
+            ns / (steps as f64 * nodes)
+        })
+        .collect();
+    black_box(rod.outputs());
+    samples.sort_by(f64::total_cmp);
+    samples[samples.len() / 2]
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let budget = if quick { 2e6 } else { 2e7 }; // cell updates per sample
+    let reps = if quick { 5 } else { 15 };
+    println!("# Rod core throughput (median of {reps} samples, ns per cell update)");
+    println!(
+        "# kernels: detected {:?}; elastic and Maxwell use the same update",
+        Kernel::detect()
+    );
+    println!(
+        "{:>7} {:>9} {:>10} {:>10}",
+        "N", "material", "portable", "avx2"
+    );
+    for cells in [10u32, 100, 1000, 10000] {
+        for material in [Material::Elastic, Material::Maxwell] {
+            let params = RodParams {
+                cells,
+                material,
+                ..RodParams::default()
+            };
+            let steps = (budget / f64::from(cells + 1)).max(100.0) as u64;
+            let portable = ns_per_cell_update(params, Kernel::Portable, steps, reps);
+            let avx2 = if Kernel::detect() == Kernel::Avx2 {
+                format!(
+                    "{:10.3}",
+                    ns_per_cell_update(params, Kernel::Avx2, steps, reps)
+                )
+            } else {
+                format!("{:>10}", "n/a")
+            };
+            println!(
+                "{cells:>7} {:>9} {portable:10.3} {avx2}",
+                format!("{material:?}")
+            );
+        }
+    }
+}

@@ -24,10 +24,10 @@
 //! the base takes `p` from the input and `q' = 2 beta (p[1] - p') + 2 gamma q[1]`; the free head
 //! takes `q' = 0` and `p' = p[N-1] - 2 alpha q[N-1]`.
 //!
-//! The loops are written over fixed-width lane groups so that the compiler vectorises them, and
-//! the most compressive stress (with its node) and the most tensile stress are tracked in the same
-//! pass. No fused multiply-add is used anywhere: the portable (SSE2) path and the AVX2 path, chosen
-//! at run time, execute the same IEEE operations in the same order and give bit-identical results.
+//! The most compressive stress (with its node) and the most tensile stress are tracked in the
+//! same pass as the update. No fused multiply-add is used anywhere: the portable path and the AVX2
+//! path (explicit intrinsics, chosen at run time) execute the same IEEE operations in the same
+//! order on every node and give bit-identical results.
 
 /// Update coefficients of one internal step, derived from the material law.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -157,167 +157,307 @@ impl Kernel {
     }
 }
 
-/// Advances `old` by one internal step into `new`, with the base values of the new grid time.
+/// Advances the lattice in place by one internal step, with the base values of the new grid
+/// time. Updating in place (each node's old value is read before it is overwritten) halves the
+/// working set, so the whole lattice of N = 1000 stays in the level-1 cache.
 pub(crate) fn step(
     kernel: Kernel,
     c: &Coeffs,
-    old: &Lattice,
-    new: &mut Lattice,
+    lat: &mut Lattice,
     base_a: f64,
     base_v: f64,
 ) -> Extremes {
     match kernel {
         #[cfg(target_arch = "x86_64")]
         Kernel::Avx2 if std::arch::is_x86_feature_detected!("avx2") => {
-            // SAFETY: the CPU was just checked to support AVX2, the only feature `step_avx2` enables.
-            unsafe { step_avx2(c, old, new, base_a, base_v) }
+            // SAFETY: the CPU was just checked to support AVX2, the only feature these enable.
+            unsafe { avx2::advance_both(c, lat, base_a, base_v) }
         }
-        _ => step_generic(c, old, new, base_a, base_v),
+        _ => {
+            advance_pair::<false>(c, &mut lat.a, &mut lat.s, base_a);
+            advance_pair::<true>(c, &mut lat.v, &mut lat.sig, base_v)
+        }
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn step_avx2(
-    c: &Coeffs,
-    old: &Lattice,
-    new: &mut Lattice,
-    base_a: f64,
-    base_v: f64,
-) -> Extremes {
-    step_generic(c, old, new, base_a, base_v)
-}
-
+/// Folds one more node into the extremes; strict comparisons keep the first node on ties.
 #[inline(always)]
-fn step_generic(
-    c: &Coeffs,
-    old: &Lattice,
-    new: &mut Lattice,
-    base_a: f64,
-    base_v: f64,
-) -> Extremes {
-    advance_pair::<false>(c, &old.a, &old.s, &mut new.a, &mut new.s, base_a);
-    advance_pair::<true>(c, &old.v, &old.sig, &mut new.v, &mut new.sig, base_v)
+fn track(ext: &mut Extremes, q: f64, node: usize) {
+    if q < ext.min {
+        ext.min = q;
+        ext.min_node = node;
+    }
+    if q > ext.max {
+        ext.max = q;
+    }
 }
 
-/// Lanes per group in the vectorisable loop. Fixed in the source, not by the instruction set,
-/// so that the order of the extreme search (and with it the reported node on ties) is the same
-/// on every path.
-const LANES: usize = 4;
+/// The boundary nodes' new values, from the old values next to them (read before the sweep).
+#[inline(always)]
+fn boundaries(
+    c: &Coeffs,
+    p: &mut [f64],
+    q: &mut [f64],
+    base: f64,
+    old1: (f64, f64),
+    oldn1: (f64, f64),
+) {
+    let n = p.len() - 1;
+    p[0] = base;
+    q[0] = c.base_q(base, old1.0, old1.1);
+    p[n] = c.head_p(oldn1.0, oldn1.1);
+    q[n] = 0.0;
+}
 
-/// Advances one pair `(p, q)`; with `TRACK` also returns the extremes of the new `q`.
+/// Advances one pair `(p, q)` in place; with `TRACK` also returns the extremes of the new `q`.
+/// Portable variant: one scan, carrying the left neighbour's old value in a register.
 #[inline(always)]
 fn advance_pair<const TRACK: bool>(
     c: &Coeffs,
-    p: &[f64],
-    q: &[f64],
-    pn: &mut [f64],
-    qn: &mut [f64],
+    p: &mut [f64],
+    q: &mut [f64],
     base: f64,
 ) -> Extremes {
     let n = p.len() - 1;
+    let (old1, oldn1) = ((p[1], q[1]), (p[n - 1], q[n - 1]));
     let mut ext = Extremes {
         min: f64::INFINITY,
         min_node: 0,
         max: f64::NEG_INFINITY,
     };
-
-    // Base node first, so that it wins ties in the search below.
-    pn[0] = base;
-    qn[0] = c.base_q(base, p[1], q[1]);
     if TRACK {
-        ext.min = qn[0];
-        ext.max = qn[0];
+        // Node order base, interior, head: the first node wins ties, as in the AVX2 variant.
+        track(&mut ext, c.base_q(base, old1.0, old1.1), 0);
     }
-
-    if n >= 2 {
-        let m = n - 1;
-        let (pl, pr) = (&p[..m], &p[2..=n]);
-        let (ql, qr) = (&q[..m], &q[2..=n]);
-        let (pi, qi) = (&mut pn[1..n], &mut qn[1..n]);
-
-        let (pl4, pl_tail) = pl.as_chunks::<LANES>();
-        let (pr4, pr_tail) = pr.as_chunks::<LANES>();
-        let (ql4, ql_tail) = ql.as_chunks::<LANES>();
-        let (qr4, qr_tail) = qr.as_chunks::<LANES>();
-        let (pi4, pi_tail) = pi.as_chunks_mut::<LANES>();
-        let (qi4, qi_tail) = qi.as_chunks_mut::<LANES>();
-
-        let mut lane_min = [f64::INFINITY; LANES];
-        let mut lane_grp = [0usize; LANES];
-        let mut lane_max = [f64::NEG_INFINITY; LANES];
-        let groups = pl4
-            .iter()
-            .zip(pr4)
-            .zip(ql4)
-            .zip(qr4)
-            .zip(pi4.iter_mut())
-            .zip(qi4.iter_mut());
-        for (grp, (((((pl, pr), ql), qr), po), qo)) in groups.enumerate() {
-            for l in 0..LANES {
-                let pv = c.interior_p(pl[l], pr[l], ql[l], qr[l]);
-                let qv = c.interior_q(pl[l], pr[l], ql[l], qr[l]);
-                po[l] = pv;
-                qo[l] = qv;
-                if TRACK {
-                    if qv < lane_min[l] {
-                        lane_min[l] = qv;
-                        lane_grp[l] = grp;
-                    }
-                    if qv > lane_max[l] {
-                        lane_max[l] = qv;
-                    }
-                }
-            }
-        }
+    let mut left = (p[0], q[0]);
+    for i in 1..n {
+        let (pl, ql) = left;
+        let (pr, qr) = (p[i + 1], q[i + 1]);
+        left = (p[i], q[i]);
+        let qv = c.interior_q(pl, pr, ql, qr);
+        p[i] = c.interior_p(pl, pr, ql, qr);
+        q[i] = qv;
         if TRACK {
-            for l in 0..LANES {
-                let node = 1 + lane_grp[l] * LANES + l;
-                if lane_min[l] < ext.min || (lane_min[l] == ext.min && node < ext.min_node) {
-                    ext.min = lane_min[l];
-                    ext.min_node = node;
-                }
-                if lane_max[l] > ext.max {
-                    ext.max = lane_max[l];
-                }
-            }
-        }
-
-        let done = pl4.len() * LANES;
-        let tail = pl_tail
-            .iter()
-            .zip(pr_tail)
-            .zip(ql_tail)
-            .zip(qr_tail)
-            .zip(pi_tail.iter_mut())
-            .zip(qi_tail.iter_mut());
-        for (j, (((((&pl, &pr), &ql), &qr), po), qo)) in tail.enumerate() {
-            let pv = c.interior_p(pl, pr, ql, qr);
-            let qv = c.interior_q(pl, pr, ql, qr);
-            *po = pv;
-            *qo = qv;
-            if TRACK {
-                if qv < ext.min {
-                    ext.min = qv;
-                    ext.min_node = 1 + done + j;
-                }
-                if qv > ext.max {
-                    ext.max = qv;
-                }
-            }
+            track(&mut ext, qv, i);
         }
     }
-
-    pn[n] = c.head_p(p[n - 1], q[n - 1]);
-    qn[n] = 0.0;
+    boundaries(c, p, q, base, old1, oldn1);
     if TRACK {
-        if 0.0 < ext.min {
-            ext.min = 0.0;
-            ext.min_node = n;
-        }
-        if 0.0 > ext.max {
-            ext.max = 0.0;
-        }
+        track(&mut ext, q[n], n);
     }
     ext
+}
+
+/// The AVX2 variant: four nodes per instruction, the same operations in the same order as the
+/// portable variant (no FMA), and the extremes tracked per lane in the same pass, with the first
+/// node kept on ties, so both variants return identical bits.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{boundaries, track, Coeffs, Extremes, Lattice};
+    use std::arch::x86_64::*;
+
+    const LANES: usize = 4;
+
+    /// Per-lane running minimum (with the group it came from) and maximum.
+    #[derive(Clone, Copy)]
+    struct Acc {
+        min: __m256d,
+        grp: __m256d,
+        max: __m256d,
+    }
+
+    impl Acc {
+        #[target_feature(enable = "avx2")]
+        fn new() -> Acc {
+            Acc {
+                min: _mm256_set1_pd(f64::INFINITY),
+                grp: _mm256_setzero_pd(),
+                max: _mm256_set1_pd(f64::NEG_INFINITY),
+            }
+        }
+
+        /// Strict comparisons, as in the portable scan: a later equal value never replaces.
+        #[target_feature(enable = "avx2")]
+        fn fold(&mut self, q: __m256d, group: usize) {
+            let less = _mm256_cmp_pd::<_CMP_LT_OQ>(q, self.min);
+            self.min = _mm256_blendv_pd(self.min, q, less);
+            self.grp = _mm256_blendv_pd(self.grp, _mm256_set1_pd(group as f64), less);
+            let more = _mm256_cmp_pd::<_CMP_GT_OQ>(q, self.max);
+            self.max = _mm256_blendv_pd(self.max, q, more);
+        }
+
+        /// Folds the lanes into `ext`; of equal minima the lowest node wins.
+        #[target_feature(enable = "avx2")]
+        fn reduce(&self, ext: &mut Extremes) {
+            let (mut mins, mut grps, mut maxs) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            // SAFETY: each array holds exactly four f64, the width of one unaligned store.
+            unsafe {
+                _mm256_storeu_pd(mins.as_mut_ptr(), self.min);
+                _mm256_storeu_pd(grps.as_mut_ptr(), self.grp);
+                _mm256_storeu_pd(maxs.as_mut_ptr(), self.max);
+            }
+            for l in 0..LANES {
+                let node = 1 + grps[l] as usize * LANES + l;
+                if mins[l] < ext.min || (mins[l] == ext.min && node < ext.min_node) {
+                    ext.min = mins[l];
+                    ext.min_node = node;
+                }
+                if maxs[l] > ext.max {
+                    ext.max = maxs[l];
+                }
+            }
+        }
+    }
+
+    /// Old values that the scalar tail needs (nodes `from ..= n`), saved before the vector
+    /// sweep overwrites node `from`.
+    struct Tail {
+        from: usize,
+        p: [f64; LANES + 2],
+        q: [f64; LANES + 2],
+    }
+
+    impl Tail {
+        fn save(p: &[f64], q: &[f64], from: usize) -> Tail {
+            let mut t = Tail {
+                from,
+                p: [0.0; LANES + 2],
+                q: [0.0; LANES + 2],
+            };
+            for (k, i) in (from..p.len()).enumerate() {
+                t.p[k] = p[i];
+                t.q[k] = q[i];
+            }
+            t
+        }
+
+        /// Updates the interior nodes after the vector groups, tracking them if asked.
+        fn finish(&self, c: &Coeffs, p: &mut [f64], q: &mut [f64], ext: Option<&mut Extremes>) {
+            let n = p.len() - 1;
+            let mut ext = ext;
+            for i in self.from + 1..n {
+                let k = i - self.from;
+                let (pl, pr) = (self.p[k - 1], self.p[k + 1]);
+                let (ql, qr) = (self.q[k - 1], self.q[k + 1]);
+                let qv = c.interior_q(pl, pr, ql, qr);
+                p[i] = c.interior_p(pl, pr, ql, qr);
+                q[i] = qv;
+                if let Some(e) = ext.as_deref_mut() {
+                    track(e, qv, i);
+                }
+            }
+        }
+    }
+
+    /// The update of four interior nodes from their left and right neighbours, in the order of
+    /// [`Coeffs::interior_p`] and [`Coeffs::interior_q`].
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn update(
+        k: &[__m256d; 4],
+        pl: __m256d,
+        pr: __m256d,
+        ql: __m256d,
+        qr: __m256d,
+    ) -> (__m256d, __m256d) {
+        let [half, alpha, beta, gamma] = *k;
+        let pv = _mm256_add_pd(
+            _mm256_mul_pd(half, _mm256_add_pd(pr, pl)),
+            _mm256_mul_pd(alpha, _mm256_sub_pd(qr, ql)),
+        );
+        let qv = _mm256_add_pd(
+            _mm256_mul_pd(beta, _mm256_sub_pd(pr, pl)),
+            _mm256_mul_pd(gamma, _mm256_add_pd(qr, ql)),
+        );
+        (pv, qv)
+    }
+
+    /// Advances both pairs in one sweep: `(a, S)` untracked and `(v, sigma)` with its extremes.
+    /// Interleaving the two independent pairs gives the processor two dependency chains per
+    /// group.
+    #[target_feature(enable = "avx2")]
+    pub(super) fn advance_both(
+        c: &Coeffs,
+        lat: &mut Lattice,
+        base_a: f64,
+        base_v: f64,
+    ) -> Extremes {
+        let Lattice { a, s, v, sig } = lat;
+        let n = a.len() - 1;
+        assert!(n >= 1 && s.len() == n + 1 && v.len() == n + 1 && sig.len() == n + 1);
+        let old_a = ((a[1], s[1]), (a[n - 1], s[n - 1]));
+        let old_v = ((v[1], sig[1]), (v[n - 1], sig[n - 1]));
+        let m = n - 1; // interior nodes 1 ..= m
+        let groups = m / LANES;
+        let tail_a = Tail::save(a, s, groups * LANES);
+        let tail_v = Tail::save(v, sig, groups * LANES);
+
+        let k = [
+            _mm256_set1_pd(0.5),
+            _mm256_set1_pd(c.alpha),
+            _mm256_set1_pd(c.beta),
+            _mm256_set1_pd(c.gamma),
+        ];
+        // Two sets of accumulators, for even and odd groups, so that the compare-and-blend
+        // chains of consecutive groups do not wait on each other.
+        let (mut even, mut odd) = (Acc::new(), Acc::new());
+        if groups > 0 {
+            let (ap, sp) = (a.as_mut_ptr(), s.as_mut_ptr());
+            let (vp, gp) = (v.as_mut_ptr(), sig.as_mut_ptr());
+            // SAFETY: group g reads nodes 4g ..= 4g + 5 and writes nodes 4g + 1 ..= 4g + 4;
+            // with g < groups = m / 4 every index is <= m + 1 = n, inside all four slices of
+            // length n + 1 (checked above), which are distinct allocations. The left neighbours
+            // of group g + 1 (nodes 4g + 4 ..) and the right neighbours of group g (nodes
+            // 4g + 2 ..= 4g + 5) are loaded before group g's store overwrites nodes
+            // 4g + 1 ..= 4g + 4, so every update reads old values only, as the portable scan.
+            unsafe {
+                let mut al = _mm256_loadu_pd(ap);
+                let mut sl = _mm256_loadu_pd(sp);
+                let mut vl = _mm256_loadu_pd(vp);
+                let mut gl = _mm256_loadu_pd(gp);
+                for g in 0..groups {
+                    let i = g * LANES;
+                    let ar = _mm256_loadu_pd(ap.add(i + 2));
+                    let sr = _mm256_loadu_pd(sp.add(i + 2));
+                    let vr = _mm256_loadu_pd(vp.add(i + 2));
+                    let gr = _mm256_loadu_pd(gp.add(i + 2));
+                    // The next group's left neighbours (nodes i + 4 ..= i + 7). After the last
+                    // group they are not used, and the load is clamped to end at node n.
+                    let an = _mm256_loadu_pd(ap.add(i + LANES).min(ap.add(n + 1 - LANES)));
+                    let sn = _mm256_loadu_pd(sp.add(i + LANES).min(sp.add(n + 1 - LANES)));
+                    let vn = _mm256_loadu_pd(vp.add(i + LANES).min(vp.add(n + 1 - LANES)));
+                    let gn = _mm256_loadu_pd(gp.add(i + LANES).min(gp.add(n + 1 - LANES)));
+                    let (anew, snew) = update(&k, al, ar, sl, sr);
+                    let (vnew, gnew) = update(&k, vl, vr, gl, gr);
+                    _mm256_storeu_pd(ap.add(i + 1), anew);
+                    _mm256_storeu_pd(sp.add(i + 1), snew);
+                    _mm256_storeu_pd(vp.add(i + 1), vnew);
+                    _mm256_storeu_pd(gp.add(i + 1), gnew);
+                    if g & 1 == 0 {
+                        even.fold(gnew, g);
+                    } else {
+                        odd.fold(gnew, g);
+                    }
+                    (al, sl, vl, gl) = (an, sn, vn, gn);
+                }
+            }
+        }
+        tail_a.finish(c, a, s, None);
+        let mut ext = Extremes {
+            min: f64::INFINITY,
+            min_node: 0,
+            max: f64::NEG_INFINITY,
+        };
+        track(&mut ext, c.base_q(base_v, old_v.0 .0, old_v.0 .1), 0);
+        tail_v.finish(c, v, sig, Some(&mut ext));
+        boundaries(c, a, s, base_a, old_a.0, old_a.1);
+        boundaries(c, v, sig, base_v, old_v.0, old_v.1);
+        // Ties between lanes and the nodes tracked so far go to the lower node.
+        if groups > 0 {
+            even.reduce(&mut ext);
+            odd.reduce(&mut ext);
+        }
+        track(&mut ext, sig[n], n);
+        ext
+    }
 }

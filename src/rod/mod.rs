@@ -220,7 +220,7 @@ pub struct Rod {
     grid: Grid,
     kernel: Kernel,
     cur: Lattice,
-    next: Lattice,
+    /// The lattice at the start of the current communication step, for a rollback.
     backup: Lattice,
     st: Scalars,
     outputs: Outputs,
@@ -237,7 +237,6 @@ impl Rod {
             grid,
             kernel: Kernel::detect(),
             cur: Lattice::at_rest(grid.nodes),
-            next: Lattice::at_rest(grid.nodes),
             backup: Lattice::at_rest(grid.nodes),
             st: Scalars::REST,
             outputs: Outputs::default(),
@@ -420,10 +419,6 @@ impl Rod {
         self.params = other.params;
         self.grid = other.grid;
         self.cur.copy_from(&other.cur);
-        if self.next.a.len() != other.next.a.len() {
-            self.next = Lattice::at_rest(other.grid.nodes);
-            self.backup = Lattice::at_rest(other.grid.nodes);
-        }
         self.st = other.st;
         self.outputs = other.outputs;
         self.rates = other.rates;
@@ -468,12 +463,10 @@ impl Rod {
         let ext = kernel::step(
             self.kernel,
             &self.grid.coeffs,
-            &self.cur,
-            &mut self.next,
+            &mut self.cur,
             base_a,
             base_v,
         );
-        std::mem::swap(&mut self.cur, &mut self.next);
         self.st.step += 1;
 
         let new_rel = self.cur.v[0] - self.cur.v[n];

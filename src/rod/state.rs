@@ -136,9 +136,11 @@ impl Rod {
         let material = i64::try_from(material_index)
             .ok()
             .and_then(Material::from_index)
-            .ok_or_else(|| StateError(format!("rod state has unknown material {material_index}")))?;
-        let cells = u32::try_from(cells)
-            .map_err(|_| StateError(format!("rod state has {cells} cells")))?;
+            .ok_or_else(|| {
+                StateError(format!("rod state has unknown material {material_index}"))
+            })?;
+        let cells =
+            u32::try_from(cells).map_err(|_| StateError(format!("rod state has {cells} cells")))?;
         let params = RodParams {
             length,
             density,
