@@ -197,8 +197,9 @@ pub fn ensure_venv(ctx: &Ctx) -> Result<PathBuf, String> {
 const CARGO_ZIGBUILD_VERSION: &str = "0.24.1";
 
 pub fn ensure_cargo_zigbuild(ctx: &Ctx) -> Result<(), String> {
-    if let Some(version) = output(&mut ctx.cargo(["zigbuild", "--version"])) {
-        println!("found {}", version.trim());
+    // `cargo zigbuild` has no --version; --help fails only when the subcommand is missing.
+    if output(&mut ctx.cargo(["zigbuild", "--help"])).is_some() {
+        println!("cargo-zigbuild present");
         return Ok(());
     }
     run(&mut ctx.cargo([
