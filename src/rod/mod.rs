@@ -310,15 +310,14 @@ impl Rod {
             )));
         }
         let (_, theta) = self.position(self.st.time);
-        let v_now = self.base_velocity_at(self.st.time);
-        // A segment that starts on a grid time starts exactly there, so that steps that are
-        // multiples of dt give bit-identical grid values whatever their lengths.
-        self.st.seg_t0 = if theta == 0.0 {
-            self.grid_time()
+        // A segment that starts on a grid time starts exactly there, with the lattice's base
+        // velocity, so that steps that are multiples of dt give bit-identical grid values
+        // whatever their lengths.
+        (self.st.seg_t0, self.st.seg_v0) = if theta == 0.0 {
+            (self.grid_time(), self.cur.v[0])
         } else {
-            self.st.time
+            (self.st.time, self.base_velocity_at(self.st.time))
         };
-        self.st.seg_v0 = v_now;
         self.st.seg_g0 = value;
         self.st.slope = derivative;
         Ok(())
