@@ -1,0 +1,166 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  The one source of truth for both FMUs. build.rs (through crates/fmu-build) reads this FMI 3.0
+  description, checks it, generates the Rust variable table and derives the FMI 2.0 description.
+  instantiationToken is the hash of this file with the token's own value left empty; after editing,
+  the build fails and prints the new token to paste here.
+  Enumeration Material: Elastic = 1, Maxwell = 2 (FMI 2.0 tools traditionally count items from 1).
+-->
+<fmiModelDescription
+  fmiVersion="3.0"
+  modelName="ViscoelasticSpine"
+  instantiationToken="{a2aaa6cf-783c-4b08-b634-d89a23b1ef8c}"
+  description="Viscoelastic (Maxwell) rod model of the human spine under +Gz base acceleration (1968): head acceleration, stress along the spine, compression and peaks"
+  author="ViscoelasticSpine developers"
+  version="0.1.0"
+  copyright="Copyright (c) 2026 ViscoelasticSpine developers"
+  license="MIT"
+  generationTool="ViscoelasticSpine fmu-build"
+  variableNamingConvention="structured">
+
+  <CoSimulation
+    modelIdentifier="ViscoelasticSpine"
+    canHandleVariableCommunicationStepSize="true"
+    canGetAndSetFMUState="true"
+    canSerializeFMUState="true"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    maxOutputDerivativeOrder="1"
+    providesIntermediateUpdate="false"
+    canReturnEarlyAfterIntermediateUpdate="false"
+    hasEventMode="false"/>
+
+  <UnitDefinitions>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+      <DisplayUnit name="g" factor="0.10197162129779283"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="ft" factor="3.280839895013123"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="ft/s" factor="3.280839895013123"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+      <DisplayUnit name="ms" factor="1000"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="kPa" factor="0.001"/>
+      <DisplayUnit name="MPa" factor="1e-06"/>
+      <DisplayUnit name="lbf/ft2" factor="0.02088543423315013"/>
+    </Unit>
+    <Unit name="Pa.s">
+      <BaseUnit kg="1" m="-1" s="-1"/>
+      <DisplayUnit name="poise" factor="10"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+      <DisplayUnit name="slug/ft3" factor="0.0019403203319797162"/>
+    </Unit>
+  </UnitDefinitions>
+
+  <TypeDefinitions>
+    <Float64Type name="Time" quantity="Time" unit="s" displayUnit="ms"/>
+    <Float64Type name="Acceleration" quantity="Acceleration" unit="m/s2" displayUnit="g"/>
+    <Float64Type name="Length" quantity="Length" unit="m" displayUnit="ft"/>
+    <Float64Type name="Velocity" quantity="Velocity" unit="m/s" displayUnit="ft/s"/>
+    <Float64Type name="Density" quantity="Density" unit="kg/m3" displayUnit="slug/ft3"/>
+    <Float64Type name="Modulus" quantity="Pressure" unit="Pa" displayUnit="MPa"/>
+    <Float64Type name="Stress" quantity="Pressure" unit="Pa" displayUnit="kPa"/>
+    <Float64Type name="Viscosity" quantity="DynamicViscosity" unit="Pa.s" displayUnit="poise"/>
+    <EnumerationType name="Material">
+      <Item name="Elastic" value="1" description="Linear elastic rod (no damping)"/>
+      <Item name="Maxwell" value="2" description="Maxwell viscoelastic rod (spring and dashpot in series)"/>
+    </EnumerationType>
+  </TypeDefinitions>
+
+  <LogCategories>
+    <Category name="logStatusWarning" description="Warnings, including validity warnings (strain above 10 %)"/>
+    <Category name="logStatusDiscard" description="Refused values and discarded steps"/>
+    <Category name="logStatusError" description="Errors: illegal calls, bad arguments, invalid parameters"/>
+    <Category name="logCalls" description="Trace of the FMI calls"/>
+  </LogCategories>
+
+  <DefaultExperiment startTime="0" stopTime="0.3" stepSize="0.001"/>
+
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" causality="independent" variability="continuous"
+      declaredType="Time" description="Simulation time"/>
+    <Float64 name="baseAcceleration" valueReference="1" causality="input" variability="continuous"
+      declaredType="Acceleration" start="0"
+      description="Kinematic acceleration of the hip along the spine, positive upward (0 at rest, not an accelerometer's specific force)"/>
+    <Float64 name="length" valueReference="2" causality="parameter" variability="fixed"
+      declaredType="Length" start="0.762" description="Length of the spine (hip to head), > 0"/>
+    <Float64 name="density" valueReference="3" causality="parameter" variability="fixed"
+      declaredType="Density" start="1855.4" description="Mass density of the rod, > 0"/>
+    <Float64 name="youngsModulus" valueReference="4" causality="parameter" variability="fixed"
+      declaredType="Modulus" start="1197000" description="Young's modulus of the rod, > 0"/>
+    <Enumeration name="material" valueReference="5" causality="parameter" variability="fixed"
+      declaredType="Material" start="2" description="Constitutive law: 1 = Elastic, 2 = Maxwell"/>
+    <Int32 name="cells" valueReference="6" causality="parameter" variability="fixed"
+      start="100" min="1" max="100000" description="Number of grid cells along the spine"/>
+    <Float64 name="viscosity" valueReference="7" causality="parameter" variability="tunable"
+      declaredType="Viscosity" start="100000" description="Dashpot viscosity of the Maxwell rod, > 0 (tunable between steps)"/>
+    <Float64 name="waveSpeed" valueReference="8" causality="calculatedParameter" variability="fixed"
+      declaredType="Velocity" description="Elastic wave speed sqrt(youngsModulus/density)"/>
+    <Float64 name="waveTravelTime" valueReference="9" causality="calculatedParameter" variability="fixed"
+      declaredType="Time" description="Time a wave takes from hip to head, length/waveSpeed"/>
+    <Float64 name="internalStepSize" valueReference="10" causality="calculatedParameter" variability="fixed"
+      declaredType="Time" description="Internal grid time step, length/(cells*waveSpeed)"/>
+    <Float64 name="headAcceleration" valueReference="11" causality="output" variability="continuous"
+      declaredType="Acceleration" description="Acceleration of the head end along the spine, positive upward"/>
+    <Float64 name="hipStress" valueReference="13" causality="output" variability="continuous"
+      declaredType="Stress" description="Stress at the hip (x = 0), negative in compression"/>
+    <Float64 name="spineCompression" valueReference="14" causality="output" variability="continuous"
+      declaredType="Length" description="Shortening of the spine u(0) - u(L), positive when the spine shortens"/>
+    <Float64 name="peakHeadAcceleration" valueReference="15" causality="output" variability="continuous"
+      declaredType="Acceleration" description="Largest head acceleration so far (by magnitude, signed)"/>
+    <Float64 name="peakHeadAccelerationTime" valueReference="16" causality="output" variability="continuous"
+      declaredType="Time" description="Time of peakHeadAcceleration"/>
+    <Float64 name="peakCompressiveStress" valueReference="17" causality="output" variability="continuous"
+      declaredType="Stress" description="Most compressive stress so far anywhere along the spine (signed: negative in compression)"/>
+    <Float64 name="peakStressPosition" valueReference="18" causality="output" variability="continuous"
+      declaredType="Length" description="Distance from the hip where peakCompressiveStress occurred"/>
+    <Float64 name="peakStressTime" valueReference="19" causality="output" variability="continuous"
+      declaredType="Time" description="Time of peakCompressiveStress"/>
+    <Float64 name="stress" valueReference="100" causality="output" variability="continuous"
+      declaredType="Stress" description="Stress at x = 0, L/10, ..., L (negative in compression); FMI 2.0: stress[1] ... stress[11]">
+      <Dimension start="11"/>
+    </Float64>
+  </ModelVariables>
+
+  <ModelStructure>
+    <Output valueReference="11" dependencies=""/>
+    <Output valueReference="13" dependencies=""/>
+    <Output valueReference="14" dependencies=""/>
+    <Output valueReference="15" dependencies=""/>
+    <Output valueReference="16" dependencies=""/>
+    <Output valueReference="17" dependencies=""/>
+    <Output valueReference="18" dependencies=""/>
+    <Output valueReference="19" dependencies=""/>
+    <Output valueReference="100" dependencies=""/>
+    <InitialUnknown valueReference="8"/>
+    <InitialUnknown valueReference="9"/>
+    <InitialUnknown valueReference="10"/>
+    <InitialUnknown valueReference="11"/>
+    <InitialUnknown valueReference="13"/>
+    <InitialUnknown valueReference="14"/>
+    <InitialUnknown valueReference="15"/>
+    <InitialUnknown valueReference="16"/>
+    <InitialUnknown valueReference="17"/>
+    <InitialUnknown valueReference="18"/>
+    <InitialUnknown valueReference="19"/>
+    <InitialUnknown valueReference="100"/>
+  </ModelStructure>
+
+  <Annotations>
+    <!-- Read by fmu-build for the generated FMI 2.0 description: fmi2SetRealInputDerivatives
+         (order 1) is supported. FMI 3.0 has no input derivatives; its input is held. -->
+    <Annotation type="fmu-build">
+      <Fmi2CoSimulation canInterpolateInputs="true"/>
+    </Annotation>
+  </Annotations>
+</fmiModelDescription>
