@@ -20,7 +20,10 @@
 //! ```
 //!
 //! For `k = 0` (elastic) this is the exact shift of the Riemann invariants `p -+ q/Z`; for
-//! `k > 0` it is second order. The boundaries use the one characteristic that reaches them:
+//! `k > 0` it is second order. The velocity pair is carried relative to the base,
+//! `w = v - V(t)`: both invariants then lose the base's velocity increment `dV` over the step,
+//! which subtracts `dV` from `p'` and leaves `q'` unchanged (the base value is `w = 0`, and its
+//! stress comes from `base_q(dV, w[1], sigma[1])`). The boundaries use the one characteristic that reaches them:
 //! the base takes `p` from the input and `q' = 2 beta (p[1] - p') + 2 gamma q[1]`; the free head
 //! takes `q' = 0` and `p' = p[N-1] - 2 alpha q[N-1]`.
 //!
@@ -82,8 +85,11 @@ pub(crate) struct Lattice {
     pub a: Vec<f64>,
     /// Stress rate `S = sigma_t`.
     pub s: Vec<f64>,
-    /// Velocity `v`.
-    pub v: Vec<f64>,
+    /// Velocity relative to the base, `w = v - v(0)`. Under a sustained input the absolute
+    /// velocity grows without bound while the stresses stay bounded; carrying `w` keeps the
+    /// stresses (differences of velocities) free of the cancellation that absolute velocities
+    /// would cause after a few seconds.
+    pub w: Vec<f64>,
     /// Stress `sigma`.
     pub sig: Vec<f64>,
 }
@@ -93,13 +99,13 @@ impl Lattice {
         Lattice {
             a: vec![0.0; nodes],
             s: vec![0.0; nodes],
-            v: vec![0.0; nodes],
+            w: vec![0.0; nodes],
             sig: vec![0.0; nodes],
         }
     }
 
     pub fn fill_rest(&mut self) {
-        for x in [&mut self.a, &mut self.s, &mut self.v, &mut self.sig] {
+        for x in [&mut self.a, &mut self.s, &mut self.w, &mut self.sig] {
             x.fill(0.0);
         }
     }
@@ -109,7 +115,7 @@ impl Lattice {
         for (dst, src) in [
             (&mut self.a, &other.a),
             (&mut self.s, &other.s),
-            (&mut self.v, &other.v),
+            (&mut self.w, &other.w),
             (&mut self.sig, &other.sig),
         ] {
             dst.clear();
@@ -118,7 +124,7 @@ impl Lattice {
     }
 
     pub fn is_finite(&self) -> bool {
-        [&self.a, &self.s, &self.v, &self.sig]
+        [&self.a, &self.s, &self.w, &self.sig]
             .iter()
             .all(|x| x.iter().all(|y| y.is_finite()))
     }
@@ -157,25 +163,25 @@ impl Kernel {
     }
 }
 
-/// Advances the lattice in place by one internal step, with the base values of the new grid
-/// time. Updating in place (each node's old value is read before it is overwritten) halves the
+/// Advances the lattice in place by one internal step: `base_a` is the input at the new grid
+/// time, `dv` the base velocity's increment over the step. Updating in place (each node's old value is read before it is overwritten) halves the
 /// working set, so the whole lattice of N = 1000 stays in the level-1 cache.
 pub(crate) fn step(
     kernel: Kernel,
     c: &Coeffs,
     lat: &mut Lattice,
     base_a: f64,
-    base_v: f64,
+    dv: f64,
 ) -> Extremes {
     match kernel {
         #[cfg(target_arch = "x86_64")]
         Kernel::Avx2 if std::arch::is_x86_feature_detected!("avx2") => {
             // SAFETY: the CPU was just checked to support AVX2, the only feature these enable.
-            unsafe { avx2::advance_both(c, lat, base_a, base_v) }
+            unsafe { avx2::advance_both(c, lat, base_a, dv) }
         }
         _ => {
-            advance_pair::<false>(c, &mut lat.a, &mut lat.s, base_a);
-            advance_pair::<true>(c, &mut lat.v, &mut lat.sig, base_v)
+            advance_pair::<false>(c, &mut lat.a, &mut lat.s, base_a, 0.0);
+            advance_pair::<true>(c, &mut lat.w, &mut lat.sig, 0.0, dv)
         }
     }
 }
@@ -192,20 +198,21 @@ fn track(ext: &mut Extremes, q: f64, node: usize) {
     }
 }
 
-/// The boundary nodes' new values, from the old values next to them (read before the sweep).
+/// The boundary nodes' new values, from the old values next to them (read before the sweep):
+/// `p = base` at the base, a free head, and every new `p` lowered by `shift`.
 #[inline(always)]
 fn boundaries(
     c: &Coeffs,
     p: &mut [f64],
     q: &mut [f64],
-    base: f64,
+    (base, shift): (f64, f64),
     old1: (f64, f64),
     oldn1: (f64, f64),
 ) {
     let n = p.len() - 1;
     p[0] = base;
-    q[0] = c.base_q(base, old1.0, old1.1);
-    p[n] = c.head_p(oldn1.0, oldn1.1);
+    q[0] = c.base_q(base + shift, old1.0, old1.1);
+    p[n] = c.head_p(oldn1.0, oldn1.1) - shift;
     q[n] = 0.0;
 }
 
@@ -217,6 +224,7 @@ fn advance_pair<const TRACK: bool>(
     p: &mut [f64],
     q: &mut [f64],
     base: f64,
+    shift: f64,
 ) -> Extremes {
     let n = p.len() - 1;
     let (old1, oldn1) = ((p[1], q[1]), (p[n - 1], q[n - 1]));
@@ -227,7 +235,7 @@ fn advance_pair<const TRACK: bool>(
     };
     if TRACK {
         // Node order base, interior, head: the first node wins ties, as in the AVX2 variant.
-        track(&mut ext, c.base_q(base, old1.0, old1.1), 0);
+        track(&mut ext, c.base_q(base + shift, old1.0, old1.1), 0);
     }
     let mut left = (p[0], q[0]);
     for i in 1..n {
@@ -235,13 +243,13 @@ fn advance_pair<const TRACK: bool>(
         let (pr, qr) = (p[i + 1], q[i + 1]);
         left = (p[i], q[i]);
         let qv = c.interior_q(pl, pr, ql, qr);
-        p[i] = c.interior_p(pl, pr, ql, qr);
+        p[i] = c.interior_p(pl, pr, ql, qr) - shift;
         q[i] = qv;
         if TRACK {
             track(&mut ext, qv, i);
         }
     }
-    boundaries(c, p, q, base, old1, oldn1);
+    boundaries(c, p, q, (base, shift), old1, oldn1);
     if TRACK {
         track(&mut ext, q[n], n);
     }
@@ -332,7 +340,14 @@ mod avx2 {
         }
 
         /// Updates the interior nodes after the vector groups, tracking them if asked.
-        fn finish(&self, c: &Coeffs, p: &mut [f64], q: &mut [f64], ext: Option<&mut Extremes>) {
+        fn finish(
+            &self,
+            c: &Coeffs,
+            p: &mut [f64],
+            q: &mut [f64],
+            shift: f64,
+            ext: Option<&mut Extremes>,
+        ) {
             let n = p.len() - 1;
             let mut ext = ext;
             for i in self.from + 1..n {
@@ -340,7 +355,7 @@ mod avx2 {
                 let (pl, pr) = (self.p[k - 1], self.p[k + 1]);
                 let (ql, qr) = (self.q[k - 1], self.q[k + 1]);
                 let qv = c.interior_q(pl, pr, ql, qr);
-                p[i] = c.interior_p(pl, pr, ql, qr);
+                p[i] = c.interior_p(pl, pr, ql, qr) - shift;
                 q[i] = qv;
                 if let Some(e) = ext.as_deref_mut() {
                     track(e, qv, i);
@@ -350,20 +365,24 @@ mod avx2 {
     }
 
     /// The update of four interior nodes from their left and right neighbours, in the order of
-    /// [`Coeffs::interior_p`] and [`Coeffs::interior_q`].
+    /// [`Coeffs::interior_p`] (then `- shift`) and [`Coeffs::interior_q`].
     #[target_feature(enable = "avx2")]
     #[inline]
     fn update(
         k: &[__m256d; 4],
+        shift: __m256d,
         pl: __m256d,
         pr: __m256d,
         ql: __m256d,
         qr: __m256d,
     ) -> (__m256d, __m256d) {
         let [half, alpha, beta, gamma] = *k;
-        let pv = _mm256_add_pd(
-            _mm256_mul_pd(half, _mm256_add_pd(pr, pl)),
-            _mm256_mul_pd(alpha, _mm256_sub_pd(qr, ql)),
+        let pv = _mm256_sub_pd(
+            _mm256_add_pd(
+                _mm256_mul_pd(half, _mm256_add_pd(pr, pl)),
+                _mm256_mul_pd(alpha, _mm256_sub_pd(qr, ql)),
+            ),
+            shift,
         );
         let qv = _mm256_add_pd(
             _mm256_mul_pd(beta, _mm256_sub_pd(pr, pl)),
@@ -372,17 +391,12 @@ mod avx2 {
         (pv, qv)
     }
 
-    /// Advances both pairs in one sweep: `(a, S)` untracked and `(v, sigma)` with its extremes.
+    /// Advances both pairs in one sweep: `(a, S)` untracked and `(w, sigma)` with its extremes.
     /// Interleaving the two independent pairs gives the processor two dependency chains per
     /// group.
     #[target_feature(enable = "avx2")]
-    pub(super) fn advance_both(
-        c: &Coeffs,
-        lat: &mut Lattice,
-        base_a: f64,
-        base_v: f64,
-    ) -> Extremes {
-        let Lattice { a, s, v, sig } = lat;
+    pub(super) fn advance_both(c: &Coeffs, lat: &mut Lattice, base_a: f64, dv: f64) -> Extremes {
+        let Lattice { a, s, w: v, sig } = lat;
         let n = a.len() - 1;
         assert!(n >= 1 && s.len() == n + 1 && v.len() == n + 1 && sig.len() == n + 1);
         let old_a = ((a[1], s[1]), (a[n - 1], s[n - 1]));
@@ -392,6 +406,8 @@ mod avx2 {
         let tail_a = Tail::save(a, s, groups * LANES);
         let tail_v = Tail::save(v, sig, groups * LANES);
 
+        let zero = _mm256_setzero_pd();
+        let shift = _mm256_set1_pd(dv);
         let k = [
             _mm256_set1_pd(0.5),
             _mm256_set1_pd(c.alpha),
@@ -427,8 +443,8 @@ mod avx2 {
                     let sn = _mm256_loadu_pd(sp.add(i + LANES).min(sp.add(n + 1 - LANES)));
                     let vn = _mm256_loadu_pd(vp.add(i + LANES).min(vp.add(n + 1 - LANES)));
                     let gn = _mm256_loadu_pd(gp.add(i + LANES).min(gp.add(n + 1 - LANES)));
-                    let (anew, snew) = update(&k, al, ar, sl, sr);
-                    let (vnew, gnew) = update(&k, vl, vr, gl, gr);
+                    let (anew, snew) = update(&k, zero, al, ar, sl, sr);
+                    let (vnew, gnew) = update(&k, shift, vl, vr, gl, gr);
                     _mm256_storeu_pd(ap.add(i + 1), anew);
                     _mm256_storeu_pd(sp.add(i + 1), snew);
                     _mm256_storeu_pd(vp.add(i + 1), vnew);
@@ -442,16 +458,16 @@ mod avx2 {
                 }
             }
         }
-        tail_a.finish(c, a, s, None);
+        tail_a.finish(c, a, s, 0.0, None);
         let mut ext = Extremes {
             min: f64::INFINITY,
             min_node: 0,
             max: f64::NEG_INFINITY,
         };
-        track(&mut ext, c.base_q(base_v, old_v.0 .0, old_v.0 .1), 0);
-        tail_v.finish(c, v, sig, Some(&mut ext));
-        boundaries(c, a, s, base_a, old_a.0, old_a.1);
-        boundaries(c, v, sig, base_v, old_v.0, old_v.1);
+        track(&mut ext, c.base_q(dv, old_v.0 .0, old_v.0 .1), 0);
+        tail_v.finish(c, v, sig, dv, Some(&mut ext));
+        boundaries(c, a, s, (base_a, 0.0), old_a.0, old_a.1);
+        boundaries(c, v, sig, (0.0, dv), old_v.0, old_v.1);
         // Ties between lanes and the nodes tracked so far go to the lower node.
         if groups > 0 {
             even.reduce(&mut ext);

@@ -181,8 +181,14 @@ struct Scalars {
     time: f64,
     /// Start of the current input segment (a communication point, or the grid time it snaps to).
     seg_t0: f64,
-    /// Base velocity at `seg_t0`.
-    seg_v0: f64,
+    /// Integral of the input from the grid time to `seg_t0` (0 when the segment starts on or
+    /// before the grid time).
+    seg_dv0: f64,
+    /// Base velocity `V` at the grid time, as the unevaluated sum `base_v + base_v_lo`: a running
+    /// integral over many steps, kept by compensated summation so that it stays correctly
+    /// rounded however the communication steps split it.
+    base_v: f64,
+    base_v_lo: f64,
     /// Input value at `seg_t0`.
     seg_g0: f64,
     /// Input slope over the segment.
@@ -199,7 +205,9 @@ impl Scalars {
         step: 0,
         time: 0.0,
         seg_t0: 0.0,
-        seg_v0: 0.0,
+        seg_dv0: 0.0,
+        base_v: 0.0,
+        base_v_lo: 0.0,
         seg_g0: 0.0,
         slope: 0.0,
         compression: 0.0,
@@ -310,13 +318,12 @@ impl Rod {
             )));
         }
         let (_, theta) = self.position(self.st.time);
-        // A segment that starts on a grid time starts exactly there, with the lattice's base
-        // velocity, so that steps that are multiples of dt give bit-identical grid values
+        // A segment that starts on a grid time starts exactly there, so that steps that are multiples of dt give bit-identical grid values
         // whatever their lengths.
-        (self.st.seg_t0, self.st.seg_v0) = if theta == 0.0 {
-            (self.grid_time(), self.cur.v[0])
+        (self.st.seg_t0, self.st.seg_dv0) = if theta == 0.0 {
+            (self.grid_time(), 0.0)
         } else {
-            (self.st.time, self.base_velocity_at(self.st.time))
+            (self.st.time, self.base_increment(self.st.time))
         };
         self.st.seg_g0 = value;
         self.st.slope = derivative;
@@ -397,11 +404,6 @@ impl Rod {
         &self.cur.sig
     }
 
-    /// Nodal velocities at the last grid time, in m/s.
-    pub fn velocity_profile(&self) -> &[f64] {
-        &self.cur.v
-    }
-
     /// Nodal accelerations at the last grid time, in m/s2.
     pub fn acceleration_profile(&self) -> &[f64] {
         &self.cur.a
@@ -437,38 +439,55 @@ impl Rod {
         }
     }
 
-    /// Exact base velocity `v(0, t)` for `t` in `[grid time, next grid time]`, integrating the
-    /// linear input of the current segment from the later of the grid time and the segment start.
-    fn base_velocity_at(&self, t: f64) -> f64 {
+    /// Exact increment `V(t) - V(grid time)` of the base velocity for `t` in
+    /// `[grid time, next grid time]`, integrating the linear input of the current segment.
+    fn base_increment(&self, t: f64) -> f64 {
         let tg = self.grid_time();
-        let (start, v_start) = if self.st.seg_t0 > tg {
-            (self.st.seg_t0, self.st.seg_v0)
+        let (start, dv0) = if self.st.seg_t0 > tg {
+            (self.st.seg_t0, self.st.seg_dv0)
         } else {
-            (tg, self.cur.v[0])
+            (tg, 0.0)
         };
         if t <= start {
-            return v_start;
+            return dv0;
         }
-        v_start + (t - start) * 0.5 * (self.st.input_at(start) + self.st.input_at(t))
+        dv0 + (t - start) * 0.5 * (self.st.input_at(start) + self.st.input_at(t))
+    }
+
+    /// Adds `dv` to the base velocity (Knuth's two-sum, then renormalised).
+    fn accumulate_base_velocity(&mut self, dv: f64) {
+        let (hi, lo) = (self.st.base_v, self.st.base_v_lo);
+        let s = hi + dv;
+        let bb = s - hi;
+        let lo = lo + ((hi - (s - bb)) + (dv - bb));
+        let hi2 = s + lo;
+        self.st.base_v = hi2;
+        self.st.base_v_lo = lo - (hi2 - s);
+    }
+
+    /// Base velocity `v(0)` at the last grid time, in m/s.
+    pub fn base_velocity(&self) -> f64 {
+        self.st.base_v
+    }
+
+    /// Nodal velocities relative to the base, `v(x) - v(0)`, at the last grid time, in m/s.
+    pub fn relative_velocity_profile(&self) -> &[f64] {
+        &self.cur.w
     }
 
     /// Commits one internal step.
     fn grid_step(&mut self) {
         let t_new = self.grid.grid_time(self.st.step + 1);
         let base_a = self.st.input_at(t_new);
-        let base_v = self.base_velocity_at(t_new);
+        let dv = self.base_increment(t_new);
         let n = self.grid.nodes - 1;
-        let old_rel = self.cur.v[0] - self.cur.v[n];
-        let ext = kernel::step(
-            self.kernel,
-            &self.grid.coeffs,
-            &mut self.cur,
-            base_a,
-            base_v,
-        );
+        // v(0) - v(L) = -w(L).
+        let old_rel = -self.cur.w[n];
+        let ext = kernel::step(self.kernel, &self.grid.coeffs, &mut self.cur, base_a, dv);
         self.st.step += 1;
+        self.accumulate_base_velocity(dv);
 
-        let new_rel = self.cur.v[0] - self.cur.v[n];
+        let new_rel = -self.cur.w[n];
         self.st.compression += 0.5 * self.grid.dt * (old_rel + new_rel);
         let head = self.cur.a[n];
         let min_position = self.node_position(ext.min_node);
@@ -497,12 +516,12 @@ impl Rod {
     }
 
     /// Stress at node `i` one grid step after the committed state, from the committed state and
-    /// the provisional base velocity `v0` (the kernel's formulas, for a single node).
-    fn provisional_stress(&self, i: usize, v0: f64) -> f64 {
+    /// the base velocity's provisional increment `dv` (the kernel's formulas, for one node).
+    fn provisional_stress(&self, i: usize, dv: f64) -> f64 {
         let n = self.grid.nodes - 1;
-        let (c, v, s) = (&self.grid.coeffs, &self.cur.v, &self.cur.sig);
+        let (c, v, s) = (&self.grid.coeffs, &self.cur.w, &self.cur.sig);
         if i == 0 {
-            c.base_q(v0, v[1], s[1])
+            c.base_q(dv, v[1], s[1])
         } else if i == n {
             0.0
         } else {
@@ -520,20 +539,19 @@ impl Rod {
         // Values at the committed grid time.
         let mut grid = Outputs {
             head_acceleration: cur.a[n],
-            head_velocity: cur.v[n],
+            head_velocity: self.st.base_v + cur.w[n],
             stress: [0.0; STATIONS],
             compression: self.st.compression,
         };
         // Provisional values one grid step later, from the current input extrapolated.
         let t_next = self.grid.grid_time(self.st.step + 1);
-        let v0 = self.base_velocity_at(t_next);
-        let head_v = c.head_p(cur.v[n - 1], cur.sig[n - 1]);
+        let dv = self.base_increment(t_next);
+        let head_w = c.head_p(cur.w[n - 1], cur.sig[n - 1]) - dv;
         let mut prov = Outputs {
             head_acceleration: c.head_p(cur.a[n - 1], cur.s[n - 1]),
-            head_velocity: head_v,
+            head_velocity: (self.st.base_v + dv) + head_w,
             stress: [0.0; STATIONS],
-            compression: self.st.compression
-                + 0.5 * self.grid.dt * ((cur.v[0] - cur.v[n]) + (v0 - head_v)),
+            compression: self.st.compression + 0.5 * self.grid.dt * (-cur.w[n] - head_w),
         };
         for j in 0..STATIONS {
             // Station x = j L / 10 sits at node coordinate j N / 10, in exact integer arithmetic.
@@ -542,11 +560,11 @@ impl Rod {
             let w = rem as f64 / (STATIONS - 1) as f64;
             if rem == 0 {
                 grid.stress[j] = cur.sig[i0];
-                prov.stress[j] = self.provisional_stress(i0, v0);
+                prov.stress[j] = self.provisional_stress(i0, dv);
             } else {
                 grid.stress[j] = (1.0 - w) * cur.sig[i0] + w * cur.sig[i0 + 1];
-                prov.stress[j] = (1.0 - w) * self.provisional_stress(i0, v0)
-                    + w * self.provisional_stress(i0 + 1, v0);
+                prov.stress[j] = (1.0 - w) * self.provisional_stress(i0, dv)
+                    + w * self.provisional_stress(i0 + 1, dv);
             }
         }
 

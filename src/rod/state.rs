@@ -76,9 +76,9 @@ fn put_outputs(out: &mut Vec<u8>, o: &Outputs) {
 
 /// Bytes of the encoded state of a rod with `nodes` nodes.
 fn encoded_len(nodes: usize) -> usize {
-    // params (5 f64 + material and cells as u64), scalars (1 u64 + 13 f64),
+    // params (5 f64 + material and cells as u64), scalars (1 u64 + 14 f64),
     // outputs and rates (2 x (3 + STATIONS)), lattice (4 x nodes).
-    8 * (7 + 14 + 2 * (3 + STATIONS) + 4 * nodes)
+    8 * (7 + 15 + 2 * (3 + STATIONS) + 4 * nodes)
 }
 
 impl Rod {
@@ -98,7 +98,9 @@ impl Rod {
         for x in [
             s.time,
             s.seg_t0,
-            s.seg_v0,
+            s.seg_dv0,
+            s.base_v,
+            s.base_v_lo,
             s.seg_g0,
             s.slope,
             s.compression,
@@ -108,13 +110,12 @@ impl Rod {
             s.peaks.compressive_stress_position,
             s.peaks.compressive_stress_time,
             s.max_abs_stress,
-            0.0, // reserved
         ] {
             put_f64(out, x);
         }
         put_outputs(out, &self.outputs);
         put_outputs(out, &self.rates);
-        for arr in [&self.cur.a, &self.cur.s, &self.cur.v, &self.cur.sig] {
+        for arr in [&self.cur.a, &self.cur.s, &self.cur.w, &self.cur.sig] {
             for &x in arr.iter() {
                 put_f64(out, x);
             }
@@ -172,7 +173,7 @@ impl Rod {
         }
 
         let step = r.u64()?;
-        let mut f = [0.0; 13];
+        let mut f = [0.0; 14];
         for x in f.iter_mut() {
             *x = r.f64()?;
         }
@@ -180,24 +181,26 @@ impl Rod {
             step,
             time: f[0],
             seg_t0: f[1],
-            seg_v0: f[2],
-            seg_g0: f[3],
-            slope: f[4],
-            compression: f[5],
+            seg_dv0: f[2],
+            base_v: f[3],
+            base_v_lo: f[4],
+            seg_g0: f[5],
+            slope: f[6],
+            compression: f[7],
             peaks: Peaks {
-                head_acceleration: f[6],
-                head_acceleration_time: f[7],
-                compressive_stress: f[8],
-                compressive_stress_position: f[9],
-                compressive_stress_time: f[10],
+                head_acceleration: f[8],
+                head_acceleration_time: f[9],
+                compressive_stress: f[10],
+                compressive_stress_position: f[11],
+                compressive_stress_time: f[12],
             },
-            max_abs_stress: f[11],
+            max_abs_stress: f[13],
         };
         let outputs = r.outputs()?;
         let rates = r.outputs()?;
         let nodes = self.grid.nodes;
         let mut lat = Lattice::at_rest(nodes);
-        for arr in [&mut lat.a, &mut lat.s, &mut lat.v, &mut lat.sig] {
+        for arr in [&mut lat.a, &mut lat.s, &mut lat.w, &mut lat.sig] {
             for x in arr.iter_mut() {
                 *x = r.f64()?;
             }
