@@ -23,12 +23,8 @@ pub struct Fmus {
 /// The FMI 2.0 description is derived from the FMI 3.0 one by the crate that owns the rules
 /// (`fmu-build`), never kept by hand.
 fn fmi2_description(fmi3_xml: &str) -> Result<String, String> {
-    fmi2_from_fmi3(fmi3_xml)
-}
-
-/// Stand-in until `fmu_build::fmi2_description` lands: it refuses rather than guessing.
-fn fmi2_from_fmi3(_fmi3_xml: &str) -> Result<String, String> {
-    Err("fmu_build::fmi2_description is not available yet (crates/fmu-build)".to_owned())
+    fmu_build::fmi2_description(fmi3_xml)
+        .map_err(|e| format!("deriving the FMI 2.0 description: {e}"))
 }
 
 pub fn build(ctx: &Ctx) -> Result<Fmus, String> {
