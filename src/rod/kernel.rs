@@ -285,13 +285,14 @@ mod avx2 {
         }
 
         /// Strict comparisons, as in the portable scan: a later equal value never replaces.
+        /// (`min_pd(q, m)` is `q < m ? q : m` and `max_pd(q, m)` is `q > m ? q : m`.)
         #[target_feature(enable = "avx2")]
-        fn fold(&mut self, q: __m256d, group: usize) {
+        #[inline]
+        fn fold(&mut self, q: __m256d, group: __m256d) {
             let less = _mm256_cmp_pd::<_CMP_LT_OQ>(q, self.min);
-            self.min = _mm256_blendv_pd(self.min, q, less);
-            self.grp = _mm256_blendv_pd(self.grp, _mm256_set1_pd(group as f64), less);
-            let more = _mm256_cmp_pd::<_CMP_GT_OQ>(q, self.max);
-            self.max = _mm256_blendv_pd(self.max, q, more);
+            self.grp = _mm256_blendv_pd(self.grp, group, less);
+            self.min = _mm256_min_pd(q, self.min);
+            self.max = _mm256_max_pd(q, self.max);
         }
 
         /// Folds the lanes into `ext`; of equal minima the lowest node wins.
@@ -365,24 +366,20 @@ mod avx2 {
     }
 
     /// The update of four interior nodes from their left and right neighbours, in the order of
-    /// [`Coeffs::interior_p`] (then `- shift`) and [`Coeffs::interior_q`].
+    /// [`Coeffs::interior_p`] and [`Coeffs::interior_q`].
     #[target_feature(enable = "avx2")]
     #[inline]
     fn update(
         k: &[__m256d; 4],
-        shift: __m256d,
         pl: __m256d,
         pr: __m256d,
         ql: __m256d,
         qr: __m256d,
     ) -> (__m256d, __m256d) {
         let [half, alpha, beta, gamma] = *k;
-        let pv = _mm256_sub_pd(
-            _mm256_add_pd(
-                _mm256_mul_pd(half, _mm256_add_pd(pr, pl)),
-                _mm256_mul_pd(alpha, _mm256_sub_pd(qr, ql)),
-            ),
-            shift,
+        let pv = _mm256_add_pd(
+            _mm256_mul_pd(half, _mm256_add_pd(pr, pl)),
+            _mm256_mul_pd(alpha, _mm256_sub_pd(qr, ql)),
         );
         let qv = _mm256_add_pd(
             _mm256_mul_pd(beta, _mm256_sub_pd(pr, pl)),
@@ -406,56 +403,71 @@ mod avx2 {
         let tail_a = Tail::save(a, s, groups * LANES);
         let tail_v = Tail::save(v, sig, groups * LANES);
 
-        let zero = _mm256_setzero_pd();
         let shift = _mm256_set1_pd(dv);
+        let one = _mm256_set1_pd(1.0);
         let k = [
             _mm256_set1_pd(0.5),
             _mm256_set1_pd(c.alpha),
             _mm256_set1_pd(c.beta),
             _mm256_set1_pd(c.gamma),
         ];
-        // Two sets of accumulators, for even and odd groups, so that the compare-and-blend
-        // chains of consecutive groups do not wait on each other.
-        let (mut even, mut odd) = (Acc::new(), Acc::new());
+        let mut acc = Acc::new();
+        // The group index as a vector, for the blend that records where each lane's minimum is.
+        let mut gvec = _mm256_setzero_pd();
         if groups > 0 {
             let (ap, sp) = (a.as_mut_ptr(), s.as_mut_ptr());
             let (vp, gp) = (v.as_mut_ptr(), sig.as_mut_ptr());
-            // SAFETY: group g reads nodes 4g ..= 4g + 5 and writes nodes 4g + 1 ..= 4g + 4;
-            // with g < groups = m / 4 every index is <= m + 1 = n, inside all four slices of
-            // length n + 1 (checked above), which are distinct allocations. The left neighbours
-            // of group g + 1 (nodes 4g + 4 ..) and the right neighbours of group g (nodes
-            // 4g + 2 ..= 4g + 5) are loaded before group g's store overwrites nodes
-            // 4g + 1 ..= 4g + 4, so every update reads old values only, as the portable scan.
+            // SAFETY: group g reads nodes 4g + 2 ..= 4g + 5 and, when a group g + 1 exists,
+            // 4g + 4 ..= 4g + 7 (then g + 1 < groups = m / 4, so 4g + 7 < m), and writes nodes
+            // 4g + 1 ..= 4g + 4; with g < groups every index is <= m + 1 = n, inside all four
+            // slices of length n + 1 (checked above), which are distinct allocations. Both loads
+            // come before group g's store overwrites nodes 4g + 1 ..= 4g + 4, so every update
+            // reads old values only, as the portable scan does.
             unsafe {
                 let mut al = _mm256_loadu_pd(ap);
                 let mut sl = _mm256_loadu_pd(sp);
                 let mut vl = _mm256_loadu_pd(vp);
                 let mut gl = _mm256_loadu_pd(gp);
-                for g in 0..groups {
-                    let i = g * LANES;
-                    let ar = _mm256_loadu_pd(ap.add(i + 2));
-                    let sr = _mm256_loadu_pd(sp.add(i + 2));
-                    let vr = _mm256_loadu_pd(vp.add(i + 2));
-                    let gr = _mm256_loadu_pd(gp.add(i + 2));
-                    // The next group's left neighbours (nodes i + 4 ..= i + 7). After the last
-                    // group they are not used, and the load is clamped to end at node n.
-                    let an = _mm256_loadu_pd(ap.add(i + LANES).min(ap.add(n + 1 - LANES)));
-                    let sn = _mm256_loadu_pd(sp.add(i + LANES).min(sp.add(n + 1 - LANES)));
-                    let vn = _mm256_loadu_pd(vp.add(i + LANES).min(vp.add(n + 1 - LANES)));
-                    let gn = _mm256_loadu_pd(gp.add(i + LANES).min(gp.add(n + 1 - LANES)));
-                    let (anew, snew) = update(&k, zero, al, ar, sl, sr);
-                    let (vnew, gnew) = update(&k, shift, vl, vr, gl, gr);
-                    _mm256_storeu_pd(ap.add(i + 1), anew);
-                    _mm256_storeu_pd(sp.add(i + 1), snew);
-                    _mm256_storeu_pd(vp.add(i + 1), vnew);
-                    _mm256_storeu_pd(gp.add(i + 1), gnew);
-                    if g & 1 == 0 {
-                        even.fold(gnew, g);
-                    } else {
-                        odd.fold(gnew, g);
-                    }
-                    (al, sl, vl, gl) = (an, sn, vn, gn);
+                // One group: loads its right neighbours and (when `$next`) the next group's left
+                // neighbours before storing, then folds the new stresses into the extremes.
+                macro_rules! group {
+                    ($g:expr, $next:expr) => {{
+                        let i = $g * LANES;
+                        let ar = _mm256_loadu_pd(ap.add(i + 2));
+                        let sr = _mm256_loadu_pd(sp.add(i + 2));
+                        let vr = _mm256_loadu_pd(vp.add(i + 2));
+                        let gr = _mm256_loadu_pd(gp.add(i + 2));
+                        let next = if $next {
+                            (
+                                _mm256_loadu_pd(ap.add(i + LANES)),
+                                _mm256_loadu_pd(sp.add(i + LANES)),
+                                _mm256_loadu_pd(vp.add(i + LANES)),
+                                _mm256_loadu_pd(gp.add(i + LANES)),
+                            )
+                        } else {
+                            (al, sl, vl, gl)
+                        };
+                        // The acceleration pair has no shift: `x - 0.0 == x` for every x, so
+                        // skipping it matches the portable variant's subtraction bit for bit.
+                        let (anew, snew) = update(&k, al, ar, sl, sr);
+                        let (vnew, gnew) = update(&k, vl, vr, gl, gr);
+                        let vnew = _mm256_sub_pd(vnew, shift);
+                        _mm256_storeu_pd(ap.add(i + 1), anew);
+                        _mm256_storeu_pd(sp.add(i + 1), snew);
+                        _mm256_storeu_pd(vp.add(i + 1), vnew);
+                        _mm256_storeu_pd(gp.add(i + 1), gnew);
+                        acc.fold(gnew, gvec);
+                        gvec = _mm256_add_pd(gvec, one);
+                        (al, sl, vl, gl) = next;
+                    }};
                 }
+                // Every group but the last loads the next group's left neighbours.
+                for g in 0..groups - 1 {
+                    group!(g, true);
+                }
+                group!(groups - 1, false);
+                // The carried neighbours and index of a group that does not exist.
+                let _ = (al, sl, vl, gl, gvec);
             }
         }
         tail_a.finish(c, a, s, 0.0, None);
@@ -470,8 +482,7 @@ mod avx2 {
         boundaries(c, v, sig, (0.0, dv), old_v.0, old_v.1);
         // Ties between lanes and the nodes tracked so far go to the lower node.
         if groups > 0 {
-            even.reduce(&mut ext);
-            odd.reduce(&mut ext);
+            acc.reduce(&mut ext);
         }
         track(&mut ext, sig[n], n);
         ext
