@@ -8,4 +8,6 @@
 //!   are bound to this model in `fmu.rs`.
 
 pub mod dri;
+mod fmu;
 pub mod rod;
+pub use fmu::{fmi2_exports, fmi3_exports, SpineModel};

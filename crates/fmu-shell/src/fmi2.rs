@@ -1,0 +1,1083 @@
+//! FMI 2.0 C-ABI shell: pointers in, slices to the instance, status out. Every function is
+//! generic over the model and is exported by [`crate::export_fmu!`] under its `fmi2` name.
+
+use std::ffi::{c_char, c_int, c_uint, c_void};
+use std::ptr::null_mut;
+
+use crate::ffi::{self, Fmi2CallbackFunctions, Logger};
+use crate::instance::Status;
+use crate::{Instance, Model, Op, VarType, Version};
+
+pub type Component = *mut c_void;
+pub type FmuStateHandle = *mut c_void;
+const V: Version = Version::Fmi2;
+
+/// fmi2CoSimulation in the fmi2Type enumeration.
+pub const FMI2_COSIMULATION: c_int = 1;
+
+fn st(s: Status) -> c_int {
+    s as c_int
+}
+
+fn null_arg<M: Model>(inst: &mut Instance<M>, f: &str, arg: &str, n: usize) -> Status {
+    inst.error(format!("{f}: argument {arg} is NULL but its count is {n}"))
+}
+
+pub fn get_types_platform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+pub fn get_version() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// # Safety
+/// FMI 2.0 contract: strings NUL-terminated or null, `functions` null or valid.
+pub unsafe fn instantiate<M: Model>(
+    instance_name: *const c_char,
+    fmu_type: c_int,
+    guid: *const c_char,
+    _resource_location: *const c_char,
+    functions: *const Fmi2CallbackFunctions,
+    _visible: c_int,
+    logging_on: c_int,
+) -> Component {
+    const F: &str = "fmi2Instantiate";
+    ffi::guard(null_mut(), || {
+        // SAFETY: `functions` is null or points to the host's callback struct.
+        let Some(callbacks) = (unsafe { ffi::read(functions) }) else {
+            return null_mut();
+        };
+        let logger = match callbacks.logger {
+            Some(callback) => Logger::Fmi2 {
+                callback,
+                env: callbacks.component_environment,
+            },
+            None => Logger::None,
+        };
+        // SAFETY: null or NUL-terminated per the FMI contract.
+        let name = unsafe { ffi::string(instance_name) };
+        let shown = name.clone().unwrap_or_default();
+        let fail = |msg: String| {
+            logger.log(&shown, Status::Error as c_int, "logStatusError", &msg);
+            null_mut()
+        };
+        let Some(name) = name.filter(|n| !n.trim().is_empty()) else {
+            return fail(format!("{F}: instanceName must be a non-empty string"));
+        };
+        if fmu_type != FMI2_COSIMULATION {
+            let what = if fmu_type == 0 {
+                "fmi2ModelExchange is not supported: this FMU is co-simulation only".to_string()
+            } else {
+                format!("fmuType {fmu_type} is not an fmi2Type")
+            };
+            return fail(format!("{F}: {what}"));
+        }
+        // SAFETY: null or NUL-terminated per the FMI contract.
+        let token = unsafe { ffi::string(guid) };
+        if token.as_deref() != Some(M::INFO.instantiation_token) {
+            return fail(format!(
+                "{F}: fmuGUID {} does not match this FMU's {} (a different modelDescription.xml?)",
+                token
+                    .as_deref()
+                    .map_or("NULL".to_string(), |t| format!("\"{t}\"")),
+                M::INFO.instantiation_token
+            ));
+        }
+        ffi::into_handle(Instance::<M>::new(V, &name, logger, logging_on != 0))
+    })
+}
+
+/// # Safety
+/// `c` is null or a live handle from [`instantiate`] for `M`; it is invalid afterwards.
+pub unsafe fn free_instance<M: Model>(c: Component) {
+    ffi::guard((), || {
+        // SAFETY: FMI contract on `c`.
+        unsafe { ffi::free_handle::<M>(c) }
+    })
+}
+
+macro_rules! with {
+    ($c:expr, $f:expr, $body:expr) => {{
+        let body = $body;
+        // SAFETY: `c` is null or a live instance handle (FMI contract), used by one thread.
+        st(unsafe { ffi::with_instance::<M>($c, V, $f, body) })
+    }};
+}
+
+/// # Safety
+/// FMI 2.0 contract on all pointers.
+pub unsafe fn set_debug_logging<M: Model>(
+    c: Component,
+    logging_on: c_int,
+    n: usize,
+    categories: *const *const c_char,
+) -> c_int {
+    const F: &str = "fmi2SetDebugLogging";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::SetDebugLogging)?;
+        // SAFETY: `categories` holds `n` C strings (FMI contract).
+        let cats = unsafe { ffi::strings(categories, n) }
+            .ok_or_else(|| null_arg(inst, F, "categories", n))?;
+        Ok(inst.set_debug_logging(F, logging_on != 0, &cats))
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract on `c`.
+pub unsafe fn setup_experiment<M: Model>(
+    c: Component,
+    _tolerance_defined: c_int,
+    _tolerance: f64,
+    start_time: f64,
+    stop_time_defined: c_int,
+    stop_time: f64,
+) -> c_int {
+    const F: &str = "fmi2SetupExperiment";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::SetupExperiment)?;
+        Ok(inst.setup_experiment(F, start_time, (stop_time_defined != 0).then_some(stop_time)))
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract on `c`.
+pub unsafe fn enter_initialization_mode<M: Model>(c: Component) -> c_int {
+    const F: &str = "fmi2EnterInitializationMode";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::EnterInitializationMode)?;
+        Ok(inst.enter_initialization_mode())
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract on `c`.
+pub unsafe fn exit_initialization_mode<M: Model>(c: Component) -> c_int {
+    const F: &str = "fmi2ExitInitializationMode";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::ExitInitializationMode)?;
+        Ok(inst.exit_initialization_mode(F))
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract on `c`.
+pub unsafe fn terminate<M: Model>(c: Component) -> c_int {
+    const F: &str = "fmi2Terminate";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::Terminate)?;
+        Ok(inst.terminate())
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract on `c`.
+pub unsafe fn reset<M: Model>(c: Component) -> c_int {
+    const F: &str = "fmi2Reset";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::Reset)?;
+        Ok(inst.reset())
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: `vr` and `value` hold `nvr` elements.
+pub unsafe fn get_real<M: Model>(
+    c: Component,
+    vr: *const c_uint,
+    nvr: usize,
+    value: *mut f64,
+) -> c_int {
+    const F: &str = "fmi2GetReal";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::Get)?;
+        // SAFETY: FMI contract on the arrays.
+        let vrs = unsafe { ffi::slice(vr, nvr) }.ok_or_else(|| null_arg(inst, F, "vr", nvr))?;
+        // SAFETY: FMI contract on the arrays.
+        let values =
+            unsafe { ffi::slice_mut(value, nvr) }.ok_or_else(|| null_arg(inst, F, "value", nvr))?;
+        Ok(inst.get_f64(F, "Real", vrs, values))
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: `vr` and `value` hold `nvr` elements.
+pub unsafe fn get_integer<M: Model>(
+    c: Component,
+    vr: *const c_uint,
+    nvr: usize,
+    value: *mut c_int,
+) -> c_int {
+    const F: &str = "fmi2GetInteger";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::Get)?;
+        // SAFETY: FMI contract on the arrays.
+        let vrs = unsafe { ffi::slice(vr, nvr) }.ok_or_else(|| null_arg(inst, F, "vr", nvr))?;
+        // SAFETY: FMI contract on the arrays.
+        let values =
+            unsafe { ffi::slice_mut(value, nvr) }.ok_or_else(|| null_arg(inst, F, "value", nvr))?;
+        let mut wide = vec![0i64; nvr];
+        let s = inst.get_int(
+            F,
+            "Integer",
+            &[VarType::Int32, VarType::Enumeration],
+            vrs,
+            &mut wide,
+        );
+        if s <= Status::Warning {
+            for (o, w) in values.iter_mut().zip(&wide) {
+                *o = c_int::try_from(*w).unwrap_or(c_int::MAX);
+            }
+        }
+        Ok(s)
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: `vr` and `value` hold `nvr` elements.
+pub unsafe fn get_boolean<M: Model>(
+    c: Component,
+    vr: *const c_uint,
+    nvr: usize,
+    value: *mut c_int,
+) -> c_int {
+    const F: &str = "fmi2GetBoolean";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::Get)?;
+        // SAFETY: FMI contract on the arrays.
+        let vrs = unsafe { ffi::slice(vr, nvr) }.ok_or_else(|| null_arg(inst, F, "vr", nvr))?;
+        // SAFETY: FMI contract on the arrays.
+        unsafe { ffi::slice_mut(value, nvr) }.ok_or_else(|| null_arg(inst, F, "value", nvr))?;
+        Ok(inst.no_such_type(F, "Boolean", vrs))
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: `vr` and `value` hold `nvr` elements.
+pub unsafe fn get_string<M: Model>(
+    c: Component,
+    vr: *const c_uint,
+    nvr: usize,
+    value: *mut *const c_char,
+) -> c_int {
+    const F: &str = "fmi2GetString";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::Get)?;
+        // SAFETY: FMI contract on the arrays.
+        let vrs = unsafe { ffi::slice(vr, nvr) }.ok_or_else(|| null_arg(inst, F, "vr", nvr))?;
+        // SAFETY: FMI contract on the arrays.
+        unsafe { ffi::slice_mut(value, nvr) }.ok_or_else(|| null_arg(inst, F, "value", nvr))?;
+        Ok(inst.no_such_type(F, "String", vrs))
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: `vr` and `value` hold `nvr` elements.
+pub unsafe fn set_real<M: Model>(
+    c: Component,
+    vr: *const c_uint,
+    nvr: usize,
+    value: *const f64,
+) -> c_int {
+    const F: &str = "fmi2SetReal";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::Set)?;
+        // SAFETY: FMI contract on the arrays.
+        let vrs = unsafe { ffi::slice(vr, nvr) }.ok_or_else(|| null_arg(inst, F, "vr", nvr))?;
+        // SAFETY: FMI contract on the arrays.
+        let values =
+            unsafe { ffi::slice(value, nvr) }.ok_or_else(|| null_arg(inst, F, "value", nvr))?;
+        Ok(inst.set_f64(F, "Real", vrs, values))
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: `vr` and `value` hold `nvr` elements.
+pub unsafe fn set_integer<M: Model>(
+    c: Component,
+    vr: *const c_uint,
+    nvr: usize,
+    value: *const c_int,
+) -> c_int {
+    const F: &str = "fmi2SetInteger";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::Set)?;
+        // SAFETY: FMI contract on the arrays.
+        let vrs = unsafe { ffi::slice(vr, nvr) }.ok_or_else(|| null_arg(inst, F, "vr", nvr))?;
+        // SAFETY: FMI contract on the arrays.
+        let values =
+            unsafe { ffi::slice(value, nvr) }.ok_or_else(|| null_arg(inst, F, "value", nvr))?;
+        let wide: Vec<i64> = values.iter().map(|&v| i64::from(v)).collect();
+        Ok(inst.set_int(
+            F,
+            "Integer",
+            &[VarType::Int32, VarType::Enumeration],
+            vrs,
+            &wide,
+        ))
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: `vr` and `value` hold `nvr` elements.
+pub unsafe fn set_boolean<M: Model>(
+    c: Component,
+    vr: *const c_uint,
+    nvr: usize,
+    value: *const c_int,
+) -> c_int {
+    const F: &str = "fmi2SetBoolean";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::Set)?;
+        // SAFETY: FMI contract on the arrays.
+        let vrs = unsafe { ffi::slice(vr, nvr) }.ok_or_else(|| null_arg(inst, F, "vr", nvr))?;
+        // SAFETY: FMI contract on the arrays.
+        unsafe { ffi::slice(value, nvr) }.ok_or_else(|| null_arg(inst, F, "value", nvr))?;
+        Ok(inst.no_such_type(F, "Boolean", vrs))
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: `vr` and `value` hold `nvr` elements.
+pub unsafe fn set_string<M: Model>(
+    c: Component,
+    vr: *const c_uint,
+    nvr: usize,
+    value: *const *const c_char,
+) -> c_int {
+    const F: &str = "fmi2SetString";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::Set)?;
+        // SAFETY: FMI contract on the arrays.
+        let vrs = unsafe { ffi::slice(vr, nvr) }.ok_or_else(|| null_arg(inst, F, "vr", nvr))?;
+        // SAFETY: FMI contract on the arrays.
+        unsafe { ffi::slice(value, nvr) }.ok_or_else(|| null_arg(inst, F, "value", nvr))?;
+        Ok(inst.no_such_type(F, "String", vrs))
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: `state` is null or points to null or to a state of this FMU.
+pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut FmuStateHandle) -> c_int {
+    const F: &str = "fmi2GetFMUstate";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::GetFmuState)?;
+        // SAFETY: FMI contract on `state`.
+        unsafe { ffi::get_state_into(inst, F, state) }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: `state` is a state of this FMU.
+pub unsafe fn set_fmu_state<M: Model>(c: Component, state: FmuStateHandle) -> c_int {
+    const F: &str = "fmi2SetFMUstate";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::SetFmuState)?;
+        // SAFETY: FMI contract on `state`.
+        unsafe { ffi::set_state_from(inst, F, state) }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: `state` is null or points to null or to a state of this FMU.
+pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut FmuStateHandle) -> c_int {
+    const F: &str = "fmi2FreeFMUstate";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::FreeFmuState)?;
+        // SAFETY: FMI contract on `state`.
+        unsafe { ffi::free_state(inst, F, state) }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: `state` is a state of this FMU, `size` writable.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: Component,
+    state: FmuStateHandle,
+    size: *mut usize,
+) -> c_int {
+    const F: &str = "fmi2SerializedFMUstateSize";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::SerializedFmuStateSize)?;
+        // SAFETY: FMI contract on the pointers.
+        unsafe { ffi::state_size(inst, F, state, size) }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: `state` is a state of this FMU, `bytes` holds `size` writable bytes.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: Component,
+    state: FmuStateHandle,
+    bytes: *mut c_char,
+    size: usize,
+) -> c_int {
+    const F: &str = "fmi2SerializeFMUstate";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::SerializeFmuState)?;
+        // SAFETY: FMI contract on the pointers.
+        unsafe { ffi::serialize_state(inst, F, state, bytes.cast(), size) }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: `bytes` holds `size` bytes, `state` is writable.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: Component,
+    bytes: *const c_char,
+    size: usize,
+    state: *mut FmuStateHandle,
+) -> c_int {
+    const F: &str = "fmi2DeSerializeFMUstate";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::DeserializeFmuState)?;
+        // SAFETY: FMI contract on the pointers.
+        unsafe { ffi::deserialize_state(inst, F, bytes.cast(), size, state) }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: the arrays hold `nvr` elements.
+pub unsafe fn set_real_input_derivatives<M: Model>(
+    c: Component,
+    vr: *const c_uint,
+    nvr: usize,
+    order: *const c_int,
+    value: *const f64,
+) -> c_int {
+    const F: &str = "fmi2SetRealInputDerivatives";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::SetInputDerivatives)?;
+        // SAFETY: FMI contract on the arrays.
+        let vrs = unsafe { ffi::slice(vr, nvr) }.ok_or_else(|| null_arg(inst, F, "vr", nvr))?;
+        // SAFETY: FMI contract on the arrays.
+        let orders =
+            unsafe { ffi::slice(order, nvr) }.ok_or_else(|| null_arg(inst, F, "order", nvr))?;
+        // SAFETY: FMI contract on the arrays.
+        let values =
+            unsafe { ffi::slice(value, nvr) }.ok_or_else(|| null_arg(inst, F, "value", nvr))?;
+        Ok(inst.set_input_derivatives(F, vrs, orders, values))
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract: the arrays hold `nvr` elements.
+pub unsafe fn get_real_output_derivatives<M: Model>(
+    c: Component,
+    vr: *const c_uint,
+    nvr: usize,
+    order: *const c_int,
+    value: *mut f64,
+) -> c_int {
+    const F: &str = "fmi2GetRealOutputDerivatives";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::GetOutputDerivatives)?;
+        // SAFETY: FMI contract on the arrays.
+        let vrs = unsafe { ffi::slice(vr, nvr) }.ok_or_else(|| null_arg(inst, F, "vr", nvr))?;
+        // SAFETY: FMI contract on the arrays.
+        let orders =
+            unsafe { ffi::slice(order, nvr) }.ok_or_else(|| null_arg(inst, F, "order", nvr))?;
+        // SAFETY: FMI contract on the arrays.
+        let values =
+            unsafe { ffi::slice_mut(value, nvr) }.ok_or_else(|| null_arg(inst, F, "value", nvr))?;
+        Ok(inst.get_output_derivatives(F, vrs, orders, values))
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract on `c`.
+pub unsafe fn do_step<M: Model>(
+    c: Component,
+    t: f64,
+    h: f64,
+    _no_set_fmu_state_prior: c_int,
+) -> c_int {
+    const F: &str = "fmi2DoStep";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::DoStep)?;
+        Ok(inst.do_step(F, t, h))
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract on `c`.
+pub unsafe fn cancel_step<M: Model>(c: Component) -> c_int {
+    const F: &str = "fmi2CancelStep";
+    with!(c, F, |inst: &mut Instance<M>| {
+        inst.begin(F, Op::CancelStep)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// fmi2StatusKind values.
+const DO_STEP_STATUS: c_int = 0;
+const PENDING_STATUS: c_int = 1;
+const LAST_SUCCESSFUL_TIME: c_int = 2;
+const TERMINATED: c_int = 3;
+
+fn kind_name(kind: c_int) -> &'static str {
+    match kind {
+        DO_STEP_STATUS => "fmi2DoStepStatus",
+        PENDING_STATUS => "fmi2PendingStatus",
+        LAST_SUCCESSFUL_TIME => "fmi2LastSuccessfulTime",
+        _ => "fmi2Terminated",
+    }
+}
+
+/// The status-inquiry family. `answer` gives the value for a kind this function provides.
+///
+/// # Safety
+/// FMI 2.0 contract: `value` is writable.
+unsafe fn status_inquiry<M: Model, T>(
+    c: Component,
+    f: &'static str,
+    kind: c_int,
+    value: *mut T,
+    answer: impl FnOnce(&Instance<M>, c_int) -> Option<T>,
+) -> c_int {
+    with!(c, f, |inst: &mut Instance<M>| {
+        inst.begin(f, Op::GetStatus)?;
+        if !(DO_STEP_STATUS..=TERMINATED).contains(&kind) {
+            return Err(inst.error(format!("{f}: {kind} is not an fmi2StatusKind")));
+        }
+        if value.is_null() {
+            return Err(inst.error(format!("{f}: argument value is NULL")));
+        }
+        match answer(inst, kind) {
+            Some(v) => {
+                // SAFETY: non-null, writable per the FMI contract.
+                if unsafe { ffi::write(value, v) } {
+                    Ok(Status::Ok)
+                } else {
+                    Err(inst.error(format!("{f}: argument value is misaligned")))
+                }
+            }
+            None => {
+                let msg = format!(
+                    "{f}: {} is not available through {f} (fmi2DoStep is synchronous and never returns Pending)",
+                    kind_name(kind)
+                );
+                inst.log(Status::Discard, "logStatusDiscard", &msg);
+                Ok(Status::Discard)
+            }
+        }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract.
+pub unsafe fn get_status<M: Model>(c: Component, kind: c_int, value: *mut c_int) -> c_int {
+    // SAFETY: forwarded contract.
+    unsafe { status_inquiry::<M, c_int>(c, "fmi2GetStatus", kind, value, |_, _| None) }
+}
+
+/// # Safety
+/// FMI 2.0 contract.
+pub unsafe fn get_real_status<M: Model>(c: Component, kind: c_int, value: *mut f64) -> c_int {
+    // SAFETY: forwarded contract.
+    unsafe {
+        status_inquiry::<M, f64>(c, "fmi2GetRealStatus", kind, value, |inst, k| {
+            (k == LAST_SUCCESSFUL_TIME).then(|| inst.time())
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 contract.
+pub unsafe fn get_integer_status<M: Model>(c: Component, kind: c_int, value: *mut c_int) -> c_int {
+    // SAFETY: forwarded contract.
+    unsafe { status_inquiry::<M, c_int>(c, "fmi2GetIntegerStatus", kind, value, |_, _| None) }
+}
+
+/// # Safety
+/// FMI 2.0 contract.
+pub unsafe fn get_boolean_status<M: Model>(c: Component, kind: c_int, value: *mut c_int) -> c_int {
+    // SAFETY: forwarded contract.
+    unsafe {
+        // The slave never asks the master to end the simulation.
+        status_inquiry::<M, c_int>(c, "fmi2GetBooleanStatus", kind, value, |_, k| {
+            (k == TERMINATED).then_some(0)
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 contract.
+pub unsafe fn get_string_status<M: Model>(
+    c: Component,
+    kind: c_int,
+    value: *mut *const c_char,
+) -> c_int {
+    // SAFETY: forwarded contract.
+    unsafe {
+        status_inquiry::<M, *const c_char>(c, "fmi2GetStringStatus", kind, value, |_, _| None)
+    }
+}
+
+/// Functions this FMU does not provide (Model Exchange, directional derivatives).
+///
+/// # Safety
+/// FMI 2.0 contract on `c`.
+pub unsafe fn unsupported<M: Model>(c: Component, f: &'static str, why: &'static str) -> c_int {
+    with!(c, f, |inst: &mut Instance<M>| Ok(inst.unsupported(f, why)))
+}
+
+pub const NO_ME: &str = "Model Exchange: this FMU is co-simulation only";
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __export_fmi2 {
+    ($m:ty) => {
+        use ::std::ffi::{c_char, c_int, c_uint, c_void};
+        use $crate::ffi::Fmi2CallbackFunctions as Callbacks;
+        use $crate::fmi2 as s;
+
+        #[no_mangle]
+        pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+            s::get_types_platform()
+        }
+        #[no_mangle]
+        pub extern "C" fn fmi2GetVersion() -> *const c_char {
+            s::get_version()
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetDebugLogging(
+            c: *mut c_void,
+            on: c_int,
+            n: usize,
+            cats: *const *const c_char,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::set_debug_logging::<$m>(c, on, n, cats) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2Instantiate(
+            name: *const c_char,
+            ty: c_int,
+            guid: *const c_char,
+            res: *const c_char,
+            functions: *const Callbacks,
+            visible: c_int,
+            logging_on: c_int,
+        ) -> *mut c_void {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::instantiate::<$m>(name, ty, guid, res, functions, visible, logging_on) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2FreeInstance(c: *mut c_void) {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::free_instance::<$m>(c) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetupExperiment(
+            c: *mut c_void,
+            tol_defined: c_int,
+            tol: f64,
+            start: f64,
+            stop_defined: c_int,
+            stop: f64,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::setup_experiment::<$m>(c, tol_defined, tol, start, stop_defined, stop) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::enter_initialization_mode::<$m>(c) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::exit_initialization_mode::<$m>(c) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2Terminate(c: *mut c_void) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::terminate::<$m>(c) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2Reset(c: *mut c_void) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::reset::<$m>(c) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetReal(
+            c: *mut c_void,
+            vr: *const c_uint,
+            n: usize,
+            v: *mut f64,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::get_real::<$m>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetInteger(
+            c: *mut c_void,
+            vr: *const c_uint,
+            n: usize,
+            v: *mut c_int,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::get_integer::<$m>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetBoolean(
+            c: *mut c_void,
+            vr: *const c_uint,
+            n: usize,
+            v: *mut c_int,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::get_boolean::<$m>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetString(
+            c: *mut c_void,
+            vr: *const c_uint,
+            n: usize,
+            v: *mut *const c_char,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::get_string::<$m>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetReal(
+            c: *mut c_void,
+            vr: *const c_uint,
+            n: usize,
+            v: *const f64,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::set_real::<$m>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetInteger(
+            c: *mut c_void,
+            vr: *const c_uint,
+            n: usize,
+            v: *const c_int,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::set_integer::<$m>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetBoolean(
+            c: *mut c_void,
+            vr: *const c_uint,
+            n: usize,
+            v: *const c_int,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::set_boolean::<$m>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetString(
+            c: *mut c_void,
+            vr: *const c_uint,
+            n: usize,
+            v: *const *const c_char,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::set_string::<$m>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, st: *mut *mut c_void) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::get_fmu_state::<$m>(c, st) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetFMUstate(c: *mut c_void, st: *mut c_void) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::set_fmu_state::<$m>(c, st) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2FreeFMUstate(c: *mut c_void, st: *mut *mut c_void) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::free_fmu_state::<$m>(c, st) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+            c: *mut c_void,
+            st: *mut c_void,
+            size: *mut usize,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::serialized_fmu_state_size::<$m>(c, st, size) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SerializeFMUstate(
+            c: *mut c_void,
+            st: *mut c_void,
+            bytes: *mut c_char,
+            size: usize,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::serialize_fmu_state::<$m>(c, st, bytes, size) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+            c: *mut c_void,
+            bytes: *const c_char,
+            size: usize,
+            st: *mut *mut c_void,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::deserialize_fmu_state::<$m>(c, bytes, size, st) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+            c: *mut c_void,
+            _u: *const c_uint,
+            _nu: usize,
+            _k: *const c_uint,
+            _nk: usize,
+            _dk: *const f64,
+            _du: *mut f64,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe {
+                s::unsupported::<$m>(
+                    c,
+                    "fmi2GetDirectionalDerivative",
+                    "providesDirectionalDerivative = false",
+                )
+            }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2EnterEventMode(c: *mut c_void) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::unsupported::<$m>(c, "fmi2EnterEventMode", s::NO_ME) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2NewDiscreteStates(
+            c: *mut c_void,
+            _info: *mut c_void,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::unsupported::<$m>(c, "fmi2NewDiscreteStates", s::NO_ME) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: *mut c_void) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::unsupported::<$m>(c, "fmi2EnterContinuousTimeMode", s::NO_ME) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+            c: *mut c_void,
+            _no_set: c_int,
+            _enter: *mut c_int,
+            _term: *mut c_int,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::unsupported::<$m>(c, "fmi2CompletedIntegratorStep", s::NO_ME) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetTime(c: *mut c_void, _t: f64) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::unsupported::<$m>(c, "fmi2SetTime", s::NO_ME) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetContinuousStates(
+            c: *mut c_void,
+            _x: *const f64,
+            _n: usize,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::unsupported::<$m>(c, "fmi2SetContinuousStates", s::NO_ME) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetDerivatives(
+            c: *mut c_void,
+            _x: *mut f64,
+            _n: usize,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::unsupported::<$m>(c, "fmi2GetDerivatives", s::NO_ME) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetEventIndicators(
+            c: *mut c_void,
+            _x: *mut f64,
+            _n: usize,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::unsupported::<$m>(c, "fmi2GetEventIndicators", s::NO_ME) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetContinuousStates(
+            c: *mut c_void,
+            _x: *mut f64,
+            _n: usize,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::unsupported::<$m>(c, "fmi2GetContinuousStates", s::NO_ME) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+            c: *mut c_void,
+            _x: *mut f64,
+            _n: usize,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::unsupported::<$m>(c, "fmi2GetNominalsOfContinuousStates", s::NO_ME) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+            c: *mut c_void,
+            vr: *const c_uint,
+            n: usize,
+            order: *const c_int,
+            v: *const f64,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::set_real_input_derivatives::<$m>(c, vr, n, order, v) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+            c: *mut c_void,
+            vr: *const c_uint,
+            n: usize,
+            order: *const c_int,
+            v: *mut f64,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::get_real_output_derivatives::<$m>(c, vr, n, order, v) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2DoStep(
+            c: *mut c_void,
+            t: f64,
+            h: f64,
+            no_set: c_int,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::do_step::<$m>(c, t, h, no_set) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2CancelStep(c: *mut c_void) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::cancel_step::<$m>(c) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetStatus(c: *mut c_void, k: c_int, v: *mut c_int) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::get_status::<$m>(c, k, v) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetRealStatus(c: *mut c_void, k: c_int, v: *mut f64) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::get_real_status::<$m>(c, k, v) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetIntegerStatus(
+            c: *mut c_void,
+            k: c_int,
+            v: *mut c_int,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::get_integer_status::<$m>(c, k, v) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetBooleanStatus(
+            c: *mut c_void,
+            k: c_int,
+            v: *mut c_int,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::get_boolean_status::<$m>(c, k, v) }
+        }
+        /// # Safety
+        /// FMI 2.0 calling convention.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetStringStatus(
+            c: *mut c_void,
+            k: c_int,
+            v: *mut *const c_char,
+        ) -> c_int {
+            // SAFETY: FMI 2.0 calling convention, forwarded.
+            unsafe { s::get_string_status::<$m>(c, k, v) }
+        }
+    };
+}

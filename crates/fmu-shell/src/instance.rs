@@ -1,0 +1,712 @@
+//! The FMI-agnostic instance: state machine, variable checks, logging rules and FMU states.
+//! Safe Rust only; the shells hand it slices and strings.
+
+use crate::blob::{self, Header};
+use crate::ffi::Logger;
+use crate::table::{self, Op, State};
+use crate::{Causality, Model, StepFailure, VarInfo, VarType, Variability};
+
+/// Which standard an instance was created through (the library exports both).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Version {
+    Fmi2,
+    Fmi3,
+}
+
+/// FMI status, with the codes both standards share.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+}
+
+pub(crate) const INSTANCE_MAGIC: u64 = 0x4c4c_4548_5355_4d46;
+
+/// Relative tolerance for comparing the host's communication point with the FMU's time.
+pub const TIME_TOLERANCE: f64 = 1e-9;
+
+/// A variable addressed by a value reference: the whole variable, or (FMI 2.0) one element.
+#[derive(Debug, Clone, Copy)]
+struct Target {
+    var: &'static VarInfo,
+    element: Option<usize>,
+}
+
+impl Target {
+    fn count(&self) -> usize {
+        if self.element.is_some() {
+            1
+        } else {
+            self.var.len
+        }
+    }
+}
+
+fn type_name(version: Version, ty: VarType) -> &'static str {
+    match (version, ty) {
+        (Version::Fmi2, VarType::Float64) => "Real",
+        (Version::Fmi2, VarType::Int32) => "Integer",
+        (Version::Fmi2, VarType::Enumeration) => "Enumeration",
+        (Version::Fmi3, VarType::Float64) => "Float64",
+        (Version::Fmi3, VarType::Int32) => "Int32",
+        (Version::Fmi3, VarType::Enumeration) => "Enumeration",
+    }
+}
+
+pub struct Instance<M: Model> {
+    pub(crate) magic: u64,
+    version: Version,
+    name: String,
+    logger: Logger,
+    logging_on: bool,
+    categories: Vec<bool>,
+    state: State,
+    model: M,
+    start_time: f64,
+    stop_time: Option<f64>,
+    scratch: Vec<f64>,
+    scratch_int: Vec<i64>,
+    last_message: String,
+}
+
+impl<M: Model> Instance<M> {
+    pub fn new(version: Version, name: &str, logger: Logger, logging_on: bool) -> Self {
+        let max_len = M::INFO.variables.iter().map(|v| v.len).max().unwrap_or(1);
+        Instance {
+            magic: INSTANCE_MAGIC,
+            version,
+            name: name.to_string(),
+            logger,
+            logging_on,
+            categories: vec![true; M::INFO.log_categories.len()],
+            state: State::Instantiated,
+            model: M::instantiate(),
+            start_time: 0.0,
+            stop_time: None,
+            scratch: vec![0.0; max_len],
+            scratch_int: vec![0; max_len],
+            last_message: String::new(),
+        }
+    }
+
+    pub fn version(&self) -> Version {
+        self.version
+    }
+    pub fn state(&self) -> State {
+        self.state
+    }
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+    /// The last message this instance logged (whether or not logging was on).
+    pub fn last_message(&self) -> &str {
+        &self.last_message
+    }
+    /// The FMU's current time: the start time plus the model's elapsed time.
+    pub fn time(&self) -> f64 {
+        self.start_time + self.model.time()
+    }
+
+    fn state_name(&self) -> &'static str {
+        self.state.name(self.version)
+    }
+
+    /// Logs through the host's callback. Errors are always reported; the rest only when logging
+    /// is on and the category is enabled.
+    pub fn log(&mut self, status: Status, category: &str, message: &str) {
+        self.last_message.clear();
+        self.last_message.push_str(message);
+        if status < Status::Error {
+            if !self.logging_on {
+                return;
+            }
+            let enabled = M::INFO
+                .log_categories
+                .iter()
+                .position(|c| *c == category)
+                .map(|i| self.categories[i])
+                .unwrap_or(true);
+            if !enabled {
+                return;
+            }
+        }
+        self.logger
+            .log(&self.name, status as i32, category, message);
+    }
+
+    /// Logs an error, enters the Error state and returns Error.
+    pub fn error(&mut self, message: String) -> Status {
+        self.log(Status::Error, "logStatusError", &message);
+        self.state = State::Error;
+        Status::Error
+    }
+
+    fn discard(&mut self, message: String) -> Status {
+        self.log(Status::Discard, "logStatusDiscard", &message);
+        Status::Discard
+    }
+
+    /// The state-machine check every instance function starts with.
+    pub fn begin(&mut self, f: &str, op: Op) -> Result<(), Status> {
+        if self.logging_on {
+            self.log(Status::Ok, "logCalls", f);
+        }
+        if table::is_allowed(self.version, op, self.state) {
+            Ok(())
+        } else {
+            Err(self.error(format!("{f}: not allowed in state {}", self.state_name())))
+        }
+    }
+
+    /// Refuses a function this FMU does not implement (other interface types, undeclared
+    /// capabilities).
+    pub fn unsupported(&mut self, f: &str, why: &str) -> Status {
+        self.error(format!("{f}: not supported by this FMU ({why})"))
+    }
+
+    /// Called after a panic was caught inside `f`: the instance may be half-updated.
+    pub fn panicked(&mut self, f: &str, what: &str) -> Status {
+        self.error(format!(
+            "{f}: internal error (panic: {what}); the instance is in the Error state"
+        ))
+    }
+
+    fn resolve(&self, vr: u32) -> Option<Target> {
+        for var in M::INFO.variables {
+            if self.version == Version::Fmi2 && var.causality == Causality::Independent {
+                continue;
+            }
+            if var.value_reference == vr {
+                let element = (self.version == Version::Fmi2 && var.is_array).then_some(0);
+                return Some(Target { var, element });
+            }
+            if self.version == Version::Fmi2 && var.is_array {
+                let offset = vr.wrapping_sub(var.value_reference) as usize;
+                if vr > var.value_reference && offset < var.len {
+                    return Some(Target {
+                        var,
+                        element: Some(offset),
+                    });
+                }
+            }
+        }
+        None
+    }
+
+    fn display(&self, t: &Target) -> String {
+        match t.element {
+            Some(i) => format!("{}[{}]", t.var.name, i + 1),
+            None => t.var.name.to_string(),
+        }
+    }
+
+    fn lookup(
+        &mut self,
+        f: &str,
+        vr: u32,
+        ty_label: &str,
+        accepts: &[VarType],
+    ) -> Result<Target, Status> {
+        let Some(t) = self.resolve(vr) else {
+            return Err(self.error(format!("{f}: unknown value reference {vr}")));
+        };
+        if !accepts.contains(&t.var.ty) {
+            let name = self.display(&t);
+            let actual = type_name(self.version, t.var.ty);
+            return Err(self.error(format!(
+                "{f}: variable {name} (value reference {vr}) is of type {actual}, not {ty_label}"
+            )));
+        }
+        Ok(t)
+    }
+
+    fn check_count(&mut self, f: &str, needed: usize, given: usize) -> Result<(), Status> {
+        if needed == given {
+            Ok(())
+        } else {
+            Err(self.error(format!(
+                "{f}: nValues = {given} does not match the {needed} values of the given variables"
+            )))
+        }
+    }
+
+    /// Reads Float64 variables (whole arrays in FMI 3.0, elements in FMI 2.0).
+    pub fn get_f64(&mut self, f: &str, label: &str, vrs: &[u32], values: &mut [f64]) -> Status {
+        let mut targets = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            match self.lookup(f, vr, label, &[VarType::Float64]) {
+                Ok(t) => targets.push(t),
+                Err(s) => return s,
+            }
+        }
+        let needed: usize = targets.iter().map(Target::count).sum();
+        if let Err(s) = self.check_count(f, needed, values.len()) {
+            return s;
+        }
+        let mut pos = 0;
+        for t in targets {
+            let n = t.count();
+            let out = &mut values[pos..pos + n];
+            let result = if t.var.causality == Causality::Independent {
+                out[0] = self.time();
+                Ok(())
+            } else if let Some(i) = t.element {
+                let buf = &mut self.scratch[..t.var.len];
+                let r = self.model.get_f64(t.var.value_reference, buf);
+                out[0] = buf[i];
+                r
+            } else {
+                self.model.get_f64(t.var.value_reference, out)
+            };
+            if let Err(m) = result {
+                return self.error(format!("{f}: {m}"));
+            }
+            pos += n;
+        }
+        Status::Ok
+    }
+
+    /// Reads Int32 or Enumeration variables as i64 (the shell narrows for Int32 and FMI 2.0).
+    pub fn get_int(
+        &mut self,
+        f: &str,
+        label: &str,
+        accepts: &[VarType],
+        vrs: &[u32],
+        values: &mut [i64],
+    ) -> Status {
+        let mut targets = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            match self.lookup(f, vr, label, accepts) {
+                Ok(t) => targets.push(t),
+                Err(s) => return s,
+            }
+        }
+        let needed: usize = targets.iter().map(Target::count).sum();
+        if let Err(s) = self.check_count(f, needed, values.len()) {
+            return s;
+        }
+        let mut pos = 0;
+        for t in targets {
+            let n = t.count();
+            let out = &mut values[pos..pos + n];
+            let result = if let Some(i) = t.element {
+                let buf = &mut self.scratch_int[..t.var.len];
+                let r = self.model.get_int(t.var.value_reference, buf);
+                out[0] = buf[i];
+                r
+            } else {
+                self.model.get_int(t.var.value_reference, out)
+            };
+            if let Err(m) = result {
+                return self.error(format!("{f}: {m}"));
+            }
+            pos += n;
+        }
+        Status::Ok
+    }
+
+    /// Whether the variable may be set now; the message says why not.
+    fn settable(&self, t: &Target) -> Result<(), String> {
+        let v = t.var;
+        let name = self.display(t);
+        if v.variability == Variability::Constant {
+            return Err(format!("cannot set constant {name}"));
+        }
+        match v.causality {
+            Causality::Input => Ok(()),
+            Causality::Parameter => match self.state {
+                State::Instantiated | State::InitializationMode => Ok(()),
+                _ if v.variability == Variability::Tunable => Ok(()),
+                _ => Err(format!(
+                    "cannot set fixed parameter {name} after initialization (state {})",
+                    self.state_name()
+                )),
+            },
+            other => Err(format!("cannot set {} {name}", other.as_str())),
+        }
+    }
+
+    fn set_targets(
+        &mut self,
+        f: &str,
+        label: &str,
+        accepts: &[VarType],
+        vrs: &[u32],
+        given: usize,
+    ) -> Result<Vec<Target>, Status> {
+        let mut targets = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            M::panic_hook(vr);
+            let t = self.lookup(f, vr, label, accepts)?;
+            if let Err(m) = self.settable(&t) {
+                return Err(self.error(format!("{f}: {m}")));
+            }
+            targets.push(t);
+        }
+        let needed: usize = targets.iter().map(Target::count).sum();
+        self.check_count(f, needed, given)?;
+        Ok(targets)
+    }
+
+    /// Sets Float64 inputs and parameters. Nothing is taken when any value is refused before
+    /// the model sees it; a NaN or infinity gives Discard.
+    pub fn set_f64(&mut self, f: &str, label: &str, vrs: &[u32], values: &[f64]) -> Status {
+        let targets = match self.set_targets(f, label, &[VarType::Float64], vrs, values.len()) {
+            Ok(t) => t,
+            Err(s) => return s,
+        };
+        let mut pos = 0;
+        for t in &targets {
+            let n = t.count();
+            if let Some(bad) = values[pos..pos + n].iter().find(|x| !x.is_finite()) {
+                let name = self.display(t);
+                return self.discard(format!(
+                    "{f}: refused the non-finite value {bad} for {name}; nothing was set, the previous values are kept"
+                ));
+            }
+            pos += n;
+        }
+        let mut pos = 0;
+        for t in targets {
+            let n = t.count();
+            let vr = t.var.value_reference;
+            let result = if let Some(i) = t.element {
+                let len = t.var.len;
+                let mut buf = std::mem::take(&mut self.scratch);
+                let r = self.model.get_f64(vr, &mut buf[..len]).and_then(|()| {
+                    buf[i] = values[pos];
+                    self.model.set_f64(vr, &buf[..len])
+                });
+                self.scratch = buf;
+                r
+            } else {
+                self.model.set_f64(vr, &values[pos..pos + n])
+            };
+            if let Err(m) = result {
+                return self.error(format!("{f}: {m}"));
+            }
+            pos += n;
+        }
+        Status::Ok
+    }
+
+    pub fn set_int(
+        &mut self,
+        f: &str,
+        label: &str,
+        accepts: &[VarType],
+        vrs: &[u32],
+        values: &[i64],
+    ) -> Status {
+        let targets = match self.set_targets(f, label, accepts, vrs, values.len()) {
+            Ok(t) => t,
+            Err(s) => return s,
+        };
+        let mut pos = 0;
+        for t in targets {
+            let n = t.count();
+            let vr = t.var.value_reference;
+            let result = if let Some(i) = t.element {
+                let len = t.var.len;
+                let mut buf = std::mem::take(&mut self.scratch_int);
+                let r = self.model.get_int(vr, &mut buf[..len]).and_then(|()| {
+                    buf[i] = values[pos];
+                    self.model.set_int(vr, &buf[..len])
+                });
+                self.scratch_int = buf;
+                r
+            } else {
+                self.model.set_int(vr, &values[pos..pos + n])
+            };
+            if let Err(m) = result {
+                return self.error(format!("{f}: {m}"));
+            }
+            pos += n;
+        }
+        Status::Ok
+    }
+
+    /// Get/set of a type the model has no variables of: only an empty call succeeds.
+    pub fn no_such_type(&mut self, f: &str, label: &str, vrs: &[u32]) -> Status {
+        match vrs.first() {
+            None => Status::Ok,
+            Some(&vr) => match self.lookup(f, vr, label, &[]) {
+                Ok(_) => Status::Ok,
+                Err(s) => s,
+            },
+        }
+    }
+
+    pub fn set_debug_logging(&mut self, f: &str, on: bool, categories: &[String]) -> Status {
+        for c in categories {
+            if !M::INFO.log_categories.contains(&c.as_str()) {
+                return self.error(format!(
+                    "{f}: unknown log category \"{c}\" (known: {})",
+                    M::INFO.log_categories.join(", ")
+                ));
+            }
+        }
+        self.logging_on = on;
+        for (i, known) in M::INFO.log_categories.iter().enumerate() {
+            self.categories[i] = categories.is_empty() || categories.iter().any(|c| c == known);
+        }
+        Status::Ok
+    }
+
+    /// fmi2SetupExperiment / the arguments of fmi3EnterInitializationMode.
+    pub fn setup_experiment(&mut self, f: &str, start: f64, stop: Option<f64>) -> Status {
+        if !start.is_finite() {
+            return self.error(format!("{f}: startTime must be finite, got {start}"));
+        }
+        if let Some(stop) = stop {
+            if !stop.is_finite() || stop < start {
+                return self.error(format!(
+                    "{f}: stopTime must be finite and >= startTime = {start}, got {stop}"
+                ));
+            }
+        }
+        self.start_time = start;
+        self.stop_time = stop;
+        Status::Ok
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        self.state = State::InitializationMode;
+        Status::Ok
+    }
+
+    pub fn exit_initialization_mode(&mut self, f: &str) -> Status {
+        match self.model.exit_initialization() {
+            Ok(()) => {
+                self.state = State::StepMode;
+                Status::Ok
+            }
+            Err(m) => self.error(format!("{f}: {m}")),
+        }
+    }
+
+    pub fn terminate(&mut self) -> Status {
+        self.state = State::Terminated;
+        Status::Ok
+    }
+
+    pub fn reset(&mut self) -> Status {
+        self.model.reset();
+        self.state = State::Instantiated;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        Status::Ok
+    }
+
+    /// One communication step from `t` by `h`. Returns the status; on Discard the state is that
+    /// of the last good communication point (FMI 2.0: the instance is then in StepFailed).
+    pub fn do_step(&mut self, f: &str, t: f64, h: f64) -> Status {
+        if !(h.is_finite() && h > 0.0) {
+            return self.error(format!("{f}: communicationStepSize must be > 0, got {h}"));
+        }
+        let now = self.time();
+        let scale = now.abs().max(t.abs()).max(h);
+        if !t.is_finite() || (t - now).abs() > TIME_TOLERANCE * scale {
+            return self.error(format!(
+                "{f}: currentCommunicationPoint = {t} does not match the FMU's time {now}"
+            ));
+        }
+        if let Some(stop) = self.stop_time {
+            if now + h > stop + TIME_TOLERANCE * stop.abs().max(h) {
+                return self.error(format!(
+                    "{f}: the step to {} passes the stop time {stop}",
+                    now + h
+                ));
+            }
+        }
+        match self.model.step(h) {
+            Ok(()) => match self.model.validity_warning() {
+                Some(w) => {
+                    self.log(Status::Warning, "logStatusWarning", &format!("{f}: {w}"));
+                    Status::Warning
+                }
+                None => Status::Ok,
+            },
+            Err(StepFailure::Discard(m)) => {
+                if self.version == Version::Fmi2 {
+                    self.state = State::StepFailed;
+                }
+                self.discard(format!(
+                    "{f}: step from t = {now} by {h} discarded: {m}; the state is kept at t = {now}"
+                ))
+            }
+            Err(StepFailure::Error(m)) => self.error(format!("{f}: {m}")),
+        }
+    }
+
+    /// FMI 2.0 fmi2SetRealInputDerivatives.
+    pub fn set_input_derivatives(
+        &mut self,
+        f: &str,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Status {
+        if !M::INFO.fmi2_can_interpolate_inputs {
+            return self.unsupported(f, "canInterpolateInputs = false");
+        }
+        let mut targets = Vec::with_capacity(vrs.len());
+        for (k, &vr) in vrs.iter().enumerate() {
+            let t = match self.lookup(f, vr, "Real", &[VarType::Float64]) {
+                Ok(t) => t,
+                Err(s) => return s,
+            };
+            let name = self.display(&t);
+            if t.var.causality != Causality::Input {
+                return self.error(format!("{f}: {name} is not an input"));
+            }
+            if orders[k] != 1 {
+                return self.error(format!(
+                    "{f}: derivative order {} of {name} is not supported (only order 1)",
+                    orders[k]
+                ));
+            }
+            if !values[k].is_finite() {
+                return self.error(format!(
+                    "{f}: refused the non-finite derivative {} of {name}; the previous one is kept",
+                    values[k]
+                ));
+            }
+            targets.push(t);
+        }
+        for (k, t) in targets.iter().enumerate() {
+            if let Err(m) = self
+                .model
+                .set_input_derivative(t.var.value_reference, values[k])
+            {
+                return self.error(format!("{f}: {m}"));
+            }
+        }
+        Status::Ok
+    }
+
+    /// fmi2GetRealOutputDerivatives / fmi3GetOutputDerivatives.
+    pub fn get_output_derivatives(
+        &mut self,
+        f: &str,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &mut [f64],
+    ) -> Status {
+        let max = M::INFO.max_output_derivative_order;
+        let label = type_name(self.version, VarType::Float64);
+        let mut targets = Vec::with_capacity(vrs.len());
+        for (k, &vr) in vrs.iter().enumerate() {
+            let t = match self.lookup(f, vr, label, &[VarType::Float64]) {
+                Ok(t) => t,
+                Err(s) => return s,
+            };
+            let name = self.display(&t);
+            if t.var.causality != Causality::Output {
+                return self.error(format!("{f}: {name} is not an output"));
+            }
+            let order = orders[k];
+            if order < 1 || order as i64 > i64::from(max) {
+                return self.error(format!(
+                    "{f}: derivative order {order} of {name} is not supported (maxOutputDerivativeOrder = {max})"
+                ));
+            }
+            targets.push(t);
+        }
+        let needed: usize = targets.iter().map(Target::count).sum();
+        if let Err(s) = self.check_count(f, needed, values.len()) {
+            return s;
+        }
+        let mut pos = 0;
+        for t in targets {
+            let n = t.count();
+            let out = &mut values[pos..pos + n];
+            let result = if let Some(i) = t.element {
+                let buf = &mut self.scratch[..t.var.len];
+                let r = self.model.get_output_derivative(t.var.value_reference, buf);
+                out[0] = buf[i];
+                r
+            } else {
+                self.model.get_output_derivative(t.var.value_reference, out)
+            };
+            if let Err(m) = result {
+                return self.error(format!("{f}: {m}"));
+            }
+            pos += n;
+        }
+        Status::Ok
+    }
+
+    /// fmi3GetNumberOfVariableDependencies: outputs are declared without dependencies.
+    pub fn number_of_dependencies(&mut self, f: &str, vr: u32) -> Result<usize, Status> {
+        let Some(t) = self.resolve(vr) else {
+            return Err(self.error(format!("{f}: unknown value reference {vr}")));
+        };
+        if t.var.causality == Causality::Output {
+            Ok(0)
+        } else {
+            let name = self.display(&t);
+            Err(self.error(format!(
+                "{f}: {name} is not an output; dependencies are declared for outputs only"
+            )))
+        }
+    }
+
+    /// Writes the complete state of the instance into `out`.
+    pub fn save_state(&mut self, out: &mut Vec<u8>) {
+        let header = Header {
+            state: self.state,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+        };
+        let model = &self.model;
+        blob::encode(out, M::INFO.instantiation_token, &header, |o| {
+            model.encode_state(o)
+        });
+    }
+
+    /// Restores a state written by [`Instance::save_state`] (of this or another instance of the
+    /// same FMU, in this or another process).
+    pub fn restore_state(&mut self, f: &str, bytes: &[u8]) -> Status {
+        let (header, payload) = match blob::decode(bytes, M::INFO.instantiation_token) {
+            Ok(x) => x,
+            Err(m) => return self.error(format!("{f}: {m}")),
+        };
+        if !State::of(self.version).contains(&header.state) {
+            return self.error(format!(
+                "{f}: the FMU state was saved in state {}, which this FMI version does not have",
+                header.state.name(self.version)
+            ));
+        }
+        if let Err(m) = self.model.decode_state(payload) {
+            return self.error(format!("{f}: {m}"));
+        }
+        self.state = header.state;
+        self.start_time = header.start_time;
+        self.stop_time = header.stop_time;
+        Status::Ok
+    }
+
+    /// Checks a serialized state completely (the model decodes it into a scratch model) without
+    /// touching this instance's state.
+    pub fn check_serialized(&mut self, f: &str, bytes: &[u8]) -> Status {
+        let result = blob::decode(bytes, M::INFO.instantiation_token).and_then(|(h, payload)| {
+            if !State::of(self.version).contains(&h.state) {
+                return Err(format!(
+                    "the FMU state was saved in state {}, which this FMI version does not have",
+                    h.state.name(self.version)
+                ));
+            }
+            let mut scratch = M::instantiate();
+            scratch.decode_state(payload)
+        });
+        match result {
+            Ok(()) => Status::Ok,
+            Err(m) => self.error(format!("{f}: {m}")),
+        }
+    }
+}
