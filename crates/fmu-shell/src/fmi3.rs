@@ -977,7 +977,7 @@ macro_rules! __export_fmi3 {
         /// FMI 3.0 calling convention.
         #[no_mangle]
         #[allow(clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetIntervalFraction(c: *mut c_void, _vr: *const u32, _n: usize, _c: *mut u64, _r: *mut u64, _q: *mut c_int) -> c_int {
+        pub unsafe extern "C" fn fmi3GetIntervalFraction(c: *mut c_void, _vr: *const u32, _n: usize, _cnt: *mut u64, _r: *mut u64, _q: *mut c_int) -> c_int {
             // SAFETY: FMI 3.0 calling convention, forwarded.
             unsafe { s::unsupported::<$m>(c, "fmi3GetIntervalFraction", s::NO_CLOCKS) }
         }
@@ -993,7 +993,7 @@ macro_rules! __export_fmi3 {
         /// FMI 3.0 calling convention.
         #[no_mangle]
         #[allow(clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3GetShiftFraction(c: *mut c_void, _vr: *const u32, _n: usize, _c: *mut u64, _r: *mut u64) -> c_int {
+        pub unsafe extern "C" fn fmi3GetShiftFraction(c: *mut c_void, _vr: *const u32, _n: usize, _cnt: *mut u64, _r: *mut u64) -> c_int {
             // SAFETY: FMI 3.0 calling convention, forwarded.
             unsafe { s::unsupported::<$m>(c, "fmi3GetShiftFraction", s::NO_CLOCKS) }
         }
@@ -1009,7 +1009,7 @@ macro_rules! __export_fmi3 {
         /// FMI 3.0 calling convention.
         #[no_mangle]
         #[allow(clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetIntervalFraction(c: *mut c_void, _vr: *const u32, _n: usize, _c: *const u64, _r: *const u64) -> c_int {
+        pub unsafe extern "C" fn fmi3SetIntervalFraction(c: *mut c_void, _vr: *const u32, _n: usize, _cnt: *const u64, _r: *const u64) -> c_int {
             // SAFETY: FMI 3.0 calling convention, forwarded.
             unsafe { s::unsupported::<$m>(c, "fmi3SetIntervalFraction", s::NO_CLOCKS) }
         }
@@ -1025,7 +1025,7 @@ macro_rules! __export_fmi3 {
         /// FMI 3.0 calling convention.
         #[no_mangle]
         #[allow(clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3SetShiftFraction(c: *mut c_void, _vr: *const u32, _n: usize, _c: *const u64, _r: *const u64) -> c_int {
+        pub unsafe extern "C" fn fmi3SetShiftFraction(c: *mut c_void, _vr: *const u32, _n: usize, _cnt: *const u64, _r: *const u64) -> c_int {
             // SAFETY: FMI 3.0 calling convention, forwarded.
             unsafe { s::unsupported::<$m>(c, "fmi3SetShiftFraction", s::NO_CLOCKS) }
         }
@@ -1041,7 +1041,7 @@ macro_rules! __export_fmi3 {
         /// FMI 3.0 calling convention.
         #[no_mangle]
         #[allow(clippy::too_many_arguments)]
-        pub unsafe extern "C" fn fmi3UpdateDiscreteStates(c: *mut c_void, _a: *mut u8, _b: *mut u8, _c: *mut u8, _d: *mut u8, _e: *mut u8, _t: *mut f64) -> c_int {
+        pub unsafe extern "C" fn fmi3UpdateDiscreteStates(c: *mut c_void, _a: *mut u8, _b: *mut u8, _cc: *mut u8, _d: *mut u8, _e: *mut u8, _t: *mut f64) -> c_int {
             // SAFETY: FMI 3.0 calling convention, forwarded.
             unsafe { s::unsupported::<$m>(c, "fmi3UpdateDiscreteStates", s::NO_EVENTS) }
         }
