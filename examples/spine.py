@@ -368,3 +368,48 @@ def fig_setup():
 
     plt.rcParams.update({"figure.dpi": 80, "savefig.dpi": 80, "font.size": 9})
     return plt
+
+
+# -- batch runs (the sweep's Dask tasks call these on the workers) ------------------------------
+
+#: Peak outputs a sweep records, read at the end of each run.
+PEAKS = (
+    "peakHeadAcceleration",
+    "peakHeadAccelerationTime",
+    "peakCompressiveStress",
+    "peakStressPosition",
+    "peakStressTime",
+)
+
+_WORKER_SPINES: dict = {}
+
+
+def ramp_peaks(spine: Spine, youngs_modulus, viscosity, rise, plateau, stop=0.3, dt=1e-3,
+               cells=100, material="Maxwell") -> dict:
+    """One full FMU run of a ramp; its peak outputs at the end."""
+    r = spine.simulate(ramp(plateau, rise), stop, dt=dt, outputs=PEAKS, youngsModulus=youngs_modulus,
+                       viscosity=viscosity, cells=cells, material=material)
+    return {name: float(r[name][-1]) for name in PEAKS}
+
+
+def worker_spine(fmu_bytes: bytes, version: str) -> Spine:
+    """A Spine per worker process, from the FMU's bytes (so that workers need no shared files)."""
+    import hashlib
+    import tempfile
+
+    key = (hashlib.sha256(fmu_bytes).hexdigest(), version)
+    if key not in _WORKER_SPINES:
+        folder = Path(tempfile.mkdtemp(prefix="spine-fmu-"))
+        path = folder / "ViscoelasticSpine.fmu"
+        path.write_bytes(fmu_bytes)
+        _WORKER_SPINES[key] = Spine(version, path)
+    return _WORKER_SPINES[key]
+
+
+def run_batch(fmu_bytes: bytes, version: str, points, stop=0.3, dt=1e-3, cells=100):
+    """Runs each point (youngsModulus, viscosity, rise, plateau); returns their peak rows."""
+    spine = worker_spine(fmu_bytes, version)
+    return [
+        tuple(ramp_peaks(spine, e, eta, rise, plateau, stop, dt, cells).values())
+        for e, eta, rise, plateau in points
+    ]
