@@ -591,11 +591,28 @@ fn assert_same(label: &str, t: f64, fmu: &Sample, core: &Sample) {
 /// corner on a communication point) and random communication steps of 0.1 to 10 internal steps
 /// gives the values of the core stepped on its grid, to 1e-12 of the plateau, and the head
 /// acceleration of the exact Maxwell solution to 1e-5 of the plateau (N = 100).
+///
+/// One exception, inherent in outputs interpolated linearly between grid times: within one
+/// internal step of the arrival at the head of a corner of the input (at `(2n+1) L/c` after each
+/// corner) the exact head acceleration has a kink between two grid times, which a straight line
+/// cannot follow. There the error is bounded by the slope change instead: the head's slope jumps
+/// by at most twice the input's (`2 A / rise`), and a line through a kink misses it by at most a
+/// quarter of the jump times the interval.
 #[test]
 fn fmi2_random_steps_with_input_derivatives_equal_the_core_and_the_exact_solution() {
     let g = PiecewiseLinear::ramp(PLATEAU, RISE);
     let mu = 1.0 / VISCOSITY;
-    let mut worst_exact: f64 = 0.0;
+    let h = dt(100);
+    let travel = LENGTH / wave_speed();
+    let near_kink = |t: f64| {
+        (0..20).any(|n| {
+            let arrival = (2 * n + 1) as f64 * travel;
+            [0.0, RISE].iter().any(|c| (t - c - arrival).abs() < h)
+        })
+    };
+    let kink_bound = 0.25 * (2.0 * PLATEAU / RISE) * h + 1e-5 * PLATEAU;
+    let (mut worst_smooth, mut worst_kink): (f64, f64) = (0.0, 0.0);
+    let mut kink_points = 0;
     for seed in [1, 2, 3] {
         let Some(mut s) = Raw2::open(DEFAULTS) else {
             return;
@@ -612,18 +629,31 @@ fn fmi2_random_steps_with_input_derivatives_equal_the_core_and_the_exact_solutio
             let y = s.sample();
             assert_same(&format!("FMI 2.0 seed {seed}"), times[i], &y, &core[i]);
             let a = exact::maxwell_head_acceleration(&g, DENSITY, MODULUS, mu, LENGTH, times[i]);
-            worst_exact = worst_exact.max((y.head_acceleration - a).abs());
+            let error = (y.head_acceleration - a).abs();
+            if near_kink(times[i]) {
+                worst_kink = worst_kink.max(error);
+                kink_points += 1;
+            } else {
+                worst_smooth = worst_smooth.max(error);
+            }
         }
         assert!(times.len() > 50, "{} communication points", times.len());
     }
     println!(
-        "largest head acceleration error against the exact solution: {:.3e} of the plateau",
-        worst_exact / PLATEAU
+        "head acceleration against the exact solution: {:.3e} of the plateau, {:.3e} within one \
+         internal step of a kink ({kink_points} points)",
+        worst_smooth / PLATEAU,
+        worst_kink / PLATEAU
     );
     assert!(
-        worst_exact <= 1e-5 * PLATEAU,
+        worst_smooth <= 1e-5 * PLATEAU,
         "head acceleration off the exact solution by {:.3e} of the plateau",
-        worst_exact / PLATEAU
+        worst_smooth / PLATEAU
+    );
+    assert!(
+        worst_kink <= kink_bound,
+        "head acceleration off the exact solution by {:.3e} of the plateau next to a kink",
+        worst_kink / PLATEAU
     );
 }
 

@@ -51,3 +51,29 @@ def input_table(schedule):
     """The schedule as an fmpy input signal for `baseAcceleration`."""
     dtype = [("time", np.float64), ("baseAcceleration", np.float64)]
     return np.array(schedule, dtype=dtype)
+
+
+def fix_fmpy_input_derivative_buffer(monkeypatch):
+    """Works around an fmpy 0.3.32 bug that makes `set_input_derivatives=True` fail.
+
+    fmpy's `Input` allocates the buffer for the input derivatives with room for 9 values whatever
+    the number of continuous inputs, then assigns the derivatives of the actual inputs to it, which
+    ctypes refuses unless there are exactly 9 ("Can only assign sequence of same size"). This
+    resizes the buffer to the number of inputs; which values and slopes fmpy sends is unchanged.
+    """
+    import fmpy.simulation as simulation
+
+    original = simulation.Input.__init__
+
+    def init(self, *args, **kwargs):
+        original(self, *args, **kwargs)
+        if getattr(self, "t", None) is None:
+            return
+        self.continuous = [
+            info._replace(derivatives=(info.derivatives._type_ * len(info.vrs))())
+            if len(info.derivatives) != len(info.vrs)
+            else info
+            for info in self.continuous
+        ]
+
+    monkeypatch.setattr(simulation.Input, "__init__", init)

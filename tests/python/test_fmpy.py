@@ -16,6 +16,7 @@ from spine_support import (
     RISE,
     STOP,
     YOUNGS_MODULUS,
+    fix_fmpy_input_derivative_buffer,
     fmu_path,
     input_table,
     ramp_schedule,
@@ -95,10 +96,13 @@ CASES = [
         for v, d, p, _ in CASES
     ],
 )
-def test_ramp_through_fmpy_equals_the_core(version, derivatives, fmu_params, core_params, core_run):
+def test_ramp_through_fmpy_equals_the_core(
+    version, derivatives, fmu_params, core_params, core_run, monkeypatch
+):
     """fmpy runs the 4.5 g ramp; the core fed the same input at the same communication points
     gives the same outputs to 1e-12 of the plateau (accelerations), of rho A L (stresses) and of
     rho A L^2 / E (compression)."""
+    fix_fmpy_input_derivative_buffer(monkeypatch)
     schedule = ramp_schedule()
     result = simulate_fmu(
         str(fmu_path(version)),
@@ -127,7 +131,13 @@ def test_ramp_through_fmpy_equals_the_core(version, derivatives, fmu_params, cor
         "peakHeadAccelerationTime": STOP,
         "peakStressTime": STOP,
     }
-    for name in SCALARS:
+    compared = SCALARS
+    if core_params.get("material") == "elastic":
+        # The undamped rod returns to the same extremes every 4 L / c, so which of the equal
+        # extremes comes first is decided by the last bit: compare the peak values only.
+        argmax = ("peakHeadAccelerationTime", "peakStressTime", "peakStressPosition")
+        compared = [n for n in SCALARS if n not in argmax]
+    for name in compared:
         error = np.max(np.abs(result[name] - core[name]))
         assert error <= 1e-12 * scales[name], f"{name}: max deviation {error:.3e}"
     fmu_stress = stress_columns(result, version)

@@ -110,7 +110,7 @@ fn is_root() -> bool {
 }
 
 fn deb_installed(package: &str) -> bool {
-    output(Command::new("dpkg-query").args(["-W", "-f=${Status}", package]))
+    output(Command::new("dpkg-query").args(["-W", "--showformat=${Status}", package]))
         .is_some_and(|status| status.contains("install ok installed"))
 }
 
