@@ -20,7 +20,7 @@ G = 9.80665
 PLATEAU = 4.5 * G
 RISE = 0.05
 STOP = 0.3
-STEP = 1e-4
+STEP = 1e-3
 
 OUTPUTS = [
     "headAcceleration",
@@ -32,6 +32,28 @@ OUTPUTS = [
     "peakStressPosition",
     "peakStressTime",
 ]
+
+
+def fix_fmpy_input_derivative_buffer():
+    """fmpy 0.3.32 sizes its input-derivative buffer for 9 inputs and then fails to assign the
+    derivative of our one input to it ("Can only assign sequence of same size"); give the buffer
+    the right size. Which values and slopes fmpy sends is unchanged."""
+    import fmpy.simulation as simulation
+
+    original = simulation.Input.__init__
+
+    def init(self, *args, **kwargs):
+        original(self, *args, **kwargs)
+        if getattr(self, "t", None) is None:
+            return
+        self.continuous = [
+            info._replace(derivatives=(info.derivatives._type_ * len(info.vrs))())
+            if len(info.derivatives) != len(info.vrs)
+            else info
+            for info in self.continuous
+        ]
+
+    simulation.Input.__init__ = init
 
 
 def input_table():
@@ -72,6 +94,7 @@ def main():
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
+    fix_fmpy_input_derivative_buffer()
 
     runs = {"FMI 2.0": run(args.fmu2, "2.0"), "FMI 3.0": run(args.fmu3, "3.0")}
 
