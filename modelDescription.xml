@@ -9,7 +9,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ViscoelasticSpine"
-  instantiationToken="{a2aaa6cf-783c-4b08-b634-d89a23b1ef8c}"
+  instantiationToken="{9cc7cfab-e567-0681-ab9d-944d989eb940}"
   description="Viscoelastic (Maxwell) rod model of the human spine under +Gz base acceleration (1968): head acceleration, stress along the spine, compression and peaks"
   author="ViscoelasticSpine developers"
   version="0.1.0"
@@ -156,11 +156,9 @@
     <InitialUnknown valueReference="100"/>
   </ModelStructure>
 
+  <!-- Read by fmu-build for the generated FMI 2.0 description: fmi2SetRealInputDerivatives (order 1)
+       is supported. FMI 3.0 has no input derivatives; its input is held. -->
   <Annotations>
-    <!-- Read by fmu-build for the generated FMI 2.0 description: fmi2SetRealInputDerivatives
-         (order 1) is supported. FMI 3.0 has no input derivatives; its input is held. -->
-    <Annotation type="fmu-build">
-      <Fmi2CoSimulation canInterpolateInputs="true"/>
-    </Annotation>
+    <Annotation type="fmu-build">fmi2.canInterpolateInputs=true</Annotation>
   </Annotations>
 </fmiModelDescription>

@@ -391,22 +391,30 @@ pub fn parse(xml: &str) -> Result<Description, Error> {
             v as u32
         }
     };
-    let fmi2_can_interpolate_inputs = match root
+    // Settings for the derived FMI 2.0 description, as `key=value` words in the text of
+    // `<Annotation type="fmu-build">` (text, not elements: strict FMI 3.0 readers accept only text).
+    let mut fmi2_can_interpolate_inputs = false;
+    if let Some(a) = root
         .annotations
         .as_ref()
-        .and_then(|a| {
-            a.annotations
-                .iter()
-                .find(|t| t.kind.as_deref() == Some("fmu-build"))
-        })
-        .and_then(|t| t.fmi2.as_ref())
+        .and_then(|a| a.annotations.iter().find(|t| t.kind.as_deref() == Some("fmu-build")))
     {
-        Some(f) => parse_bool(
-            &f.can_interpolate_inputs,
-            "Annotations/Annotation[fmu-build]/Fmi2CoSimulation/@canInterpolateInputs",
-        )?,
-        None => false,
-    };
+        for word in a.text.as_deref().unwrap_or("").split_whitespace() {
+            match word.split_once('=') {
+                Some(("fmi2.canInterpolateInputs", v)) => {
+                    fmi2_can_interpolate_inputs = parse_bool(
+                        &Some(v.to_string()),
+                        "Annotation fmu-build: fmi2.canInterpolateInputs",
+                    )?
+                }
+                _ => {
+                    return err(format!(
+                        "Annotation fmu-build: unknown setting \"{word}\" (known: fmi2.canInterpolateInputs=true|false)"
+                    ))
+                }
+            }
+        }
+    }
 
     let mut info = Vec::new();
     for (key, value) in [

@@ -221,14 +221,8 @@ pub struct Annotations {
 pub struct AnnotationRaw {
     #[serde(rename = "@type")]
     pub kind: Option<String>,
-    #[serde(rename = "Fmi2CoSimulation")]
-    pub fmi2: Option<Fmi2Raw>,
-}
-
-#[derive(Debug, Deserialize)]
-pub struct Fmi2Raw {
-    #[serde(rename = "@canInterpolateInputs")]
-    pub can_interpolate_inputs: Option<String>,
+    #[serde(rename = "$text", default)]
+    pub text: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
