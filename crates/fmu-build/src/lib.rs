@@ -394,11 +394,11 @@ pub fn parse(xml: &str) -> Result<Description, Error> {
     // Settings for the derived FMI 2.0 description, as `key=value` words in the text of
     // `<Annotation type="fmu-build">` (text, not elements: strict FMI 3.0 readers accept only text).
     let mut fmi2_can_interpolate_inputs = false;
-    if let Some(a) = root
-        .annotations
-        .as_ref()
-        .and_then(|a| a.annotations.iter().find(|t| t.kind.as_deref() == Some("fmu-build")))
-    {
+    if let Some(a) = root.annotations.as_ref().and_then(|a| {
+        a.annotations
+            .iter()
+            .find(|t| t.kind.as_deref() == Some("fmu-build"))
+    }) {
         for word in a.text.as_deref().unwrap_or("").split_whitespace() {
             match word.split_once('=') {
                 Some(("fmi2.canInterpolateInputs", v)) => {
