@@ -27,23 +27,103 @@ fn fmi2_description(fmi3_xml: &str) -> Result<String, String> {
         .map_err(|e| format!("deriving the FMI 2.0 description: {e}"))
 }
 
+/// One FMU of the workspace: a package whose directory holds a `modelDescription.xml`.
+struct Package {
+    name: String,
+    library: String,
+    dir: PathBuf,
+}
+
+/// The spine at the top level, then every workspace member under `fmus/` with a model
+/// description (a second model is a model file and a model description, built the same way).
+fn packages(ctx: &Ctx) -> Result<Vec<Package>, String> {
+    let mut packages = vec![Package {
+        name: PACKAGE.to_owned(),
+        library: LIBRARY_FILE.to_owned(),
+        dir: ctx.root.clone(),
+    }];
+    let metadata = output(&mut ctx.cargo(["metadata", "--no-deps", "--format-version", "1"]))
+        .ok_or("`cargo metadata` failed")?;
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(ctx.root.join("fmus"))
+        .map(|entries| entries.filter_map(|e| e.ok().map(|e| e.path())).collect())
+        .unwrap_or_default();
+    dirs.sort();
+    for dir in dirs {
+        let manifest = dir.join("Cargo.toml");
+        if !dir.join("modelDescription.xml").is_file() || !manifest.is_file() {
+            continue;
+        }
+        // Only workspace members: a model still being written is not built yet.
+        if !metadata.contains(&format!("\"manifest_path\":\"{}\"", manifest.display())) {
+            println!("skipping {}: not a workspace member", dir.display());
+            continue;
+        }
+        let (name, lib) = package_and_lib_names(&read_text(&manifest)?)
+            .ok_or_else(|| format!("{} has no package name", manifest.display()))?;
+        packages.push(Package {
+            name,
+            library: format!("lib{lib}.so"),
+            dir,
+        });
+    }
+    Ok(packages)
+}
+
+/// The `[package]` name and the library name (`[lib] name`, or the package name with `-` as
+/// `_`) from a manifest.
+fn package_and_lib_names(manifest: &str) -> Option<(String, String)> {
+    let mut section = "";
+    let (mut package, mut lib) = (None, None);
+    for line in manifest.lines().map(str::trim) {
+        if line.starts_with('[') {
+            section = line;
+            continue;
+        }
+        let Some(value) = line
+            .strip_prefix("name")
+            .and_then(|rest| rest.trim_start().strip_prefix('='))
+        else {
+            continue;
+        };
+        let value = value.trim().trim_matches('"');
+        match section {
+            "[package]" => package = Some(value.to_owned()),
+            "[lib]" => lib = Some(value.to_owned()),
+            _ => {}
+        }
+    }
+    let package = package?;
+    let lib = lib.unwrap_or_else(|| package.replace('-', "_"));
+    Some((package, lib))
+}
+
 pub fn build(ctx: &Ctx) -> Result<Fmus, String> {
     let python = ensure_venv(ctx)?;
     ensure_cargo_zigbuild(ctx)?;
+    let packages = packages(ctx)?;
     let zig_target = format!("{TRIPLE}.{}.{}", GLIBC_MAX[0], GLIBC_MAX[1]);
+    let mut cmd = ctx.cargo(["zigbuild", "--release", "--target", &zig_target, "--lib"]);
+    for package in &packages {
+        cmd.args(["-p", &package.name]);
+    }
     // cargo-zigbuild finds zig as `python -m ziglang`; point it at the venv that has ziglang.
-    run(ctx
-        .cargo([
-            "zigbuild",
-            "--release",
-            "--target",
-            &zig_target,
-            "-p",
-            PACKAGE,
-            "--lib",
-        ])
-        .env("CARGO_ZIGBUILD_PYTHON_PATH", &python))?;
-    let library = ctx.target.join(TRIPLE).join("release").join(LIBRARY_FILE);
+    run(cmd.env("CARGO_ZIGBUILD_PYTHON_PATH", &python))?;
+    let mut spine = None;
+    for package in &packages {
+        let fmus = package_fmus(ctx, package)?;
+        if package.name == PACKAGE {
+            spine = Some(fmus);
+        }
+    }
+    spine.ok_or_else(|| format!("{PACKAGE} was not packaged"))
+}
+
+fn package_fmus(ctx: &Ctx, package: &Package) -> Result<Fmus, String> {
+    let library = ctx
+        .target
+        .join(TRIPLE)
+        .join("release")
+        .join(&package.library);
     let glibc = max_glibc_version(&library)?;
     if glibc.as_slice() > GLIBC_MAX.as_slice() {
         return Err(format!(
@@ -60,7 +140,7 @@ pub fn build(ctx: &Ctx) -> Result<Fmus, String> {
         join_version(&glibc)
     );
 
-    let fmi3_xml = read_text(&ctx.root.join("modelDescription.xml"))?;
+    let fmi3_xml = read_text(&package.dir.join("modelDescription.xml"))?;
     let fmi2_xml = fmi2_description(&fmi3_xml)?;
     let id = model_identifier(&fmi3_xml)?;
     let id2 = model_identifier(&fmi2_xml)?;
@@ -71,32 +151,38 @@ pub fn build(ctx: &Ctx) -> Result<Fmus, String> {
     }
     let binary =
         std::fs::read(&library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
-    let index = read_text(&ctx.root.join("fmu-doc").join("index.html"))?;
+    // The spine's documentation lives in fmu-doc/; another FMU may have its own there.
+    let index_path = package.dir.join("fmu-doc").join("index.html");
+    let index = if index_path.is_file() {
+        Some(read_text(&index_path)?)
+    } else {
+        None
+    };
     let license = read_text(&ctx.root.join("LICENSE"))?;
     let so = format!("{id}.so");
 
     let fmu_dir = ctx.target.join("fmu");
     let fmi2 = fmu_dir.join("2.0").join(format!("{id}.fmu"));
-    write_zip(
-        &fmi2,
-        &[
-            Entry::text("modelDescription.xml", &fmi2_xml),
-            Entry::binary(&format!("binaries/linux64/{so}"), &binary),
-            Entry::text("documentation/index.html", &index),
-            Entry::text("documentation/LICENSE.txt", &license),
-        ],
-    )?;
+    let mut entries = vec![
+        Entry::text("modelDescription.xml", &fmi2_xml),
+        Entry::binary(&format!("binaries/linux64/{so}"), &binary),
+    ];
+    if let Some(index) = &index {
+        entries.push(Entry::text("documentation/index.html", index));
+    }
+    entries.push(Entry::text("documentation/LICENSE.txt", &license));
+    write_zip(&fmi2, &entries)?;
     // FMI 3.0 names the license folder and the platform tuple of the binaries folder.
     let fmi3 = fmu_dir.join("3.0").join(format!("{id}.fmu"));
-    write_zip(
-        &fmi3,
-        &[
-            Entry::text("modelDescription.xml", &fmi3_xml),
-            Entry::binary(&format!("binaries/x86_64-linux/{so}"), &binary),
-            Entry::text("documentation/index.html", &index),
-            Entry::text("documentation/licenses/license.txt", &license),
-        ],
-    )?;
+    let mut entries = vec![
+        Entry::text("modelDescription.xml", &fmi3_xml),
+        Entry::binary(&format!("binaries/x86_64-linux/{so}"), &binary),
+    ];
+    if let Some(index) = &index {
+        entries.push(Entry::text("documentation/index.html", index));
+    }
+    entries.push(Entry::text("documentation/licenses/license.txt", &license));
+    write_zip(&fmi3, &entries)?;
     for path in [&fmi2, &fmi3] {
         let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
         println!("wrote {} ({size} bytes)", path.display());
@@ -261,6 +347,24 @@ mod tests {
     #[test]
     fn private_glibc_symbols_are_refused() {
         assert!(glibc_versions("(GLIBC_PRIVATE) _dl_x").is_err());
+    }
+
+    #[test]
+    fn package_and_library_names_come_from_the_manifest() {
+        let manifest = "[package]\nname = \"noop-fmu\"\nversion.workspace = true\n\n[lib]\nname = \"noop_fmu\"\ncrate-type = [\"cdylib\"]\n";
+        assert_eq!(
+            package_and_lib_names(manifest),
+            Some(("noop-fmu".to_owned(), "noop_fmu".to_owned()))
+        );
+        assert_eq!(
+            package_and_lib_names("[package]\nname = \"seat-fmu\"\n"),
+            Some(("seat-fmu".to_owned(), "seat_fmu".to_owned()))
+        );
+        assert_eq!(package_and_lib_names("[workspace]\n"), None);
+        assert_eq!(
+            package_and_lib_names("[package]\nnamespace = 1\nname = \"a-b\"\n"),
+            Some(("a-b".to_owned(), "a_b".to_owned()))
+        );
     }
 
     #[test]
