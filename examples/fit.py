@@ -16,14 +16,15 @@ FMU generates from known constants (written to target/examples/fit/synthetic.csv
   an L1 norm, so the fit is a least-absolute-deviations estimate; its asymptotic covariance is
   (1/(2 f(0)))^2 (J^T J)^-1, J the model's sensitivity to (ln E, ln viscosity) at the fit and f(0)
   the noise density at zero (for Gaussian noise 1/(2 f(0)) = sigma sqrt(pi/2), sigma estimated from
-  the residuals). A residual bootstrap (refits to the fitted curve plus resampled residuals)
-  checks it;
+  the residuals). A parametric bootstrap (refits to the fitted curve plus fresh noise of that
+  sigma) checks it;
 - a 10 % overshoot at the end of the input ramp: fitted once with the measured input (no bias) and
   once with the ideal ramp the paper's program assumed, which biases the constants;
 - a family over plateau and onset rate (the paper's Figs. 6 and 7): each case with noise and an
   overshoot growing with the level (our model of the paper's remark that the ramp became less
   reliable as the level increased), fitted with the ideal ramp and with the measured input.
-Writes fit.json, overlay.png, family.png under target/examples/fit/.
+Writes fit.json, overlay.png, family.png (with --csv: csv_fit.json, csv_overlay.png) under
+target/examples/fit/.
 """
 
 from __future__ import annotations
@@ -121,14 +122,14 @@ class Fitter:
         cov = scale**2 * np.linalg.inv(jac.T @ jac)
         return float(np.sqrt(cov[0, 0])), float(np.sqrt(cov[1, 1])), sigma, base
 
-    def bootstrap(self, e, eta, n, seed=SEED):
-        """Refits to the fitted curve plus resampled residuals; returns the (n, 2) fits."""
-        rng = np.random.default_rng(seed)
+    def bootstrap(self, e, eta, sigma, n, seed=SEED):
+        """Parametric bootstrap: refits to the fitted curve plus fresh Gaussian noise of the
+        residuals' sigma; returns the (n, 2) fits."""
+        rng = np.random.default_rng(seed + 1)
         base = self.model(e, eta)
-        resid = self.head - base
         fits = []
         for _ in range(n):
-            fake = base + rng.choice(resid, size=len(resid), replace=True)
+            fake = base + rng.normal(0.0, sigma, size=len(base))
             fe, feta, _ = self.fit(start=(e, eta), head=fake, scan=False)
             fits.append((fe, feta))
         return np.array(fits)
@@ -191,10 +192,10 @@ def fit_csv(spine, path, args, out, plt):
     ax.set_ylabel("acceleration [g]")
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(out / "overlay.png")
+    fig.savefig(out / "csv_overlay.png")
     result = dict(csv=str(path), youngsModulus=e, viscosity=eta, error=err,
                   rel_sd_youngsModulus=se, rel_sd_viscosity=seta)
-    (out / "fit.json").write_text(json.dumps(result, indent=1))
+    (out / "csv_fit.json").write_text(json.dumps(result, indent=1))
 
 
 def demo(spine, args, out, plt):
@@ -241,11 +242,11 @@ def demo(spine, args, out, plt):
           f"{noisy['z_youngsModulus']:+.2f} and {noisy['z_viscosity']:+.2f} sigma; residual sigma "
           f"{sigma / plateau:.3%} of the plateau")
     if args.bootstrap:
-        fits = fitter.bootstrap(e, eta, args.bootstrap)
+        fits = fitter.bootstrap(e, eta, sigma, args.bootstrap)
         bs = np.std(np.log(fits), axis=0, ddof=1)
         noisy["bootstrap"] = dict(n=args.bootstrap, rel_sd_youngsModulus=float(bs[0]),
                                   rel_sd_viscosity=float(bs[1]))
-        print(f"  residual bootstrap ({args.bootstrap} refits): E {bs[0]:.3%}, viscosity "
+        print(f"  parametric bootstrap ({args.bootstrap} refits): E {bs[0]:.3%}, viscosity "
               f"{bs[1]:.3%}")
     summary["noisy"] = noisy
     ax = axes[1]
@@ -369,8 +370,8 @@ def main(argv=None):
             fit_csv(spine, args.csv, args, out, plt)
         else:
             demo(spine, args, out, plt)
-    print(f"Wrote {out}/fit.json, overlay.png" + ("" if args.csv else ", family.png")
-          + f" in {time.perf_counter() - begin:.1f} s")
+    written = "csv_fit.json, csv_overlay.png" if args.csv else "fit.json, overlay.png, family.png"
+    print(f"Wrote {out}/{{{written}}} in {time.perf_counter() - begin:.1f} s")
 
 
 if __name__ == "__main__":

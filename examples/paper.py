@@ -221,7 +221,7 @@ def run_dlf(spine, plt, out, cells, quick) -> dict:
     ax.set_yticks(np.arange(len(kts)) + 0.5, [f"{k:g}" for k in kts], fontsize=7)
     ax.set_xlabel("rise time / wave travel time L/c")
     ax.set_ylabel("damping k L/c = E L / (2 c eta)")
-    ax.set_title(f"Maxwell rod: max over grid {grid.max():.4f} (< 2)", fontsize=9)
+    ax.set_title(f"Maxwell rod: max over grid {grid.max():.6f} (< 2)", fontsize=9)
     fig.colorbar(mesh, ax=ax, label="dynamic load factor")
     fig.tight_layout()
     fig.savefig(out / "dlf.png")
@@ -244,10 +244,10 @@ def run_dlf(spine, plt, out, cells, quick) -> dict:
         "runs": int(grid.size + elastic.size),
     }
     print("Dynamic load factor (peak head / plateau):")
-    print(f"  elastic rod, rise <= 2 L/c: {result['elastic_short_rise_min']:.4f} .. "
-          f"{result['elastic_max']:.4f}; rise > 2 L/c: max {result['elastic_long_rise_max']}")
+    print(f"  elastic rod, rise <= 2 L/c: {result['elastic_short_rise_min']:.6f} .. "
+          f"{result['elastic_max']:.6f}; rise > 2 L/c: max {result['elastic_long_rise_max']:.6f}")
     print(f"  Maxwell rod over {grid.size} runs (rise/T {ratios.min():g}..{ratios.max():g},"
-          f" kT {kts.min():g}..{kts.max():g}): {grid.min():.4f} .. {grid.max():.4f}")
+          f" kT {kts.min():g}..{kts.max():g}): {grid.min():.6f} .. {grid.max():.6f}")
     print(f"  Maxwell rod (1e7 P), input overshooting 10 % at the end of its ramp: "
           f"{result['overshoot_input_dlf']:.4f}")
     print(ANSWER)
