@@ -1,0 +1,489 @@
+//! Random call sequences with random (sometimes bad) arguments through the exported C functions
+//! of both versions, checked against the state table: a call the table forbids returns Error and
+//! leaves the instance in Error; statuses are always valid FMI statuses; nothing crashes. And
+//! mutated FMU-state byte strings, which must all be refused. (Buffers are always as large as the
+//! counts say: FMI 2.0 cannot detect a host that lies about its buffer.)
+
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::ffi::{c_char, c_int, c_void, CString};
+use std::ptr::{null, null_mut};
+
+use fmu_shell::table::is_allowed;
+use fmu_shell::{Op, State, Version};
+use viscoelastic_spine::fmi2_exports as f2;
+use viscoelastic_spine::fmi3_exports as f3;
+
+const ERROR: c_int = 3;
+const DISCARD: c_int = 2;
+
+/// xorshift64*: deterministic, no dependencies.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    fn below(&mut self, n: u64) -> u64 {
+        self.next() % n
+    }
+    fn chance(&mut self, percent: u64) -> bool {
+        self.below(100) < percent
+    }
+    fn f64(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn token() -> CString {
+    let xml = include_str!("../modelDescription.xml");
+    let key = "instantiationToken=\"";
+    let i = xml.find(key).unwrap() + key.len();
+    let j = xml[i..].find('"').unwrap();
+    CString::new(&xml[i..i + j]).unwrap()
+}
+
+const REAL_VRS: [u32; 18] = [
+    1, 2, 3, 4, 7, 8, 9, 10, 11, 13, 14, 15, 16, 17, 18, 19, 100, 105,
+];
+
+fn random_vr(rng: &mut Rng) -> u32 {
+    match rng.below(10) {
+        0 => rng.next() as u32,
+        1 => [0, 5, 6, 12, 20, 99, 110, 111][rng.below(8) as usize],
+        _ => REAL_VRS[rng.below(REAL_VRS.len() as u64) as usize],
+    }
+}
+
+fn random_value(rng: &mut Rng) -> f64 {
+    match rng.below(20) {
+        0 => f64::NAN,
+        1 => f64::INFINITY,
+        2 => -1.0,
+        3 => 0.0,
+        4 => 1e30,
+        _ => rng.f64() * 50.0,
+    }
+}
+
+/// What the test expects of the instance, from the table alone.
+struct Oracle {
+    v: Version,
+    state: State,
+    /// States recorded in the FMU states the host holds.
+    saved: Vec<(*mut c_void, State, f64)>,
+}
+
+impl Oracle {
+    /// Applies the table to a call's outcome and returns whether the outcome is consistent.
+    fn check(&mut self, op: Op, status: c_int, on_success: Option<State>) -> Result<(), String> {
+        if !(0..=4).contains(&status) {
+            return Err(format!("{op:?} returned {status}"));
+        }
+        let allowed = is_allowed(self.v, op, self.state);
+        if !allowed {
+            if status != ERROR {
+                return Err(format!(
+                    "{op:?} in {:?} returned {status}, not Error",
+                    self.state
+                ));
+            }
+            self.state = State::Error;
+            return Ok(());
+        }
+        if status == ERROR {
+            self.state = State::Error;
+        } else if let Some(s) = on_success {
+            self.state = s;
+        }
+        Ok(())
+    }
+}
+
+unsafe extern "C" fn quiet3(_env: *mut c_void, _s: c_int, _c: *const c_char, _m: *const c_char) {}
+
+fn run_sequence(seed: u64, v: Version, len: usize) {
+    let mut rng = Rng(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
+    let name = CString::new("fuzz").unwrap();
+    let tok = token();
+    let c = unsafe {
+        match v {
+            Version::Fmi2 => {
+                let cb = fmu_shell::ffi::Fmi2CallbackFunctions {
+                    logger: None,
+                    allocate_memory: None,
+                    free_memory: None,
+                    step_finished: None,
+                    component_environment: null_mut(),
+                };
+                f2::fmi2Instantiate(name.as_ptr(), 1, tok.as_ptr(), null(), &cb, 0, 0)
+            }
+            Version::Fmi3 => f3::fmi3InstantiateCoSimulation(
+                name.as_ptr(),
+                tok.as_ptr(),
+                null(),
+                0,
+                0,
+                0,
+                0,
+                null(),
+                0,
+                null_mut(),
+                Some(quiet3),
+                null(),
+            ),
+        }
+    };
+    assert!(!c.is_null());
+    let mut o = Oracle {
+        v,
+        state: State::Instantiated,
+        saved: vec![],
+    };
+    let mut time = 0.0f64;
+    for step in 0..len {
+        let pick = rng.below(16);
+        let result: Result<(), String> = unsafe {
+            match pick {
+                0 => {
+                    let s = match v {
+                        Version::Fmi2 => {
+                            let s = f2::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
+                            o.check(Op::SetupExperiment, s, None).map(|()| s)
+                        }
+                        Version::Fmi3 => Ok(0),
+                    };
+                    s.and_then(|_| {
+                        let s = match v {
+                            Version::Fmi2 => f2::fmi2EnterInitializationMode(c),
+                            Version::Fmi3 => {
+                                f3::fmi3EnterInitializationMode(c, 0, 0.0, 0.0, 0, 0.0)
+                            }
+                        };
+                        time = 0.0;
+                        o.check(
+                            Op::EnterInitializationMode,
+                            s,
+                            Some(State::InitializationMode),
+                        )
+                    })
+                }
+                1 => {
+                    let s = match v {
+                        Version::Fmi2 => f2::fmi2ExitInitializationMode(c),
+                        Version::Fmi3 => f3::fmi3ExitInitializationMode(c),
+                    };
+                    o.check(Op::ExitInitializationMode, s, Some(State::StepMode))
+                }
+                2..=4 => {
+                    // Set reals, sometimes with bad arguments.
+                    let n = rng.below(4) as usize;
+                    let vrs: Vec<u32> = (0..n).map(|_| random_vr(&mut rng)).collect();
+                    let vals: Vec<f64> = (0..n + 2).map(|_| random_value(&mut rng)).collect();
+                    let null_vr = n > 0 && rng.chance(5);
+                    let pv = if null_vr { null() } else { vrs.as_ptr() };
+                    let s = match v {
+                        Version::Fmi2 => f2::fmi2SetReal(c, pv, n, vals.as_ptr()),
+                        Version::Fmi3 => {
+                            let nv = if rng.chance(10) { n + 1 } else { n };
+                            f3::fmi3SetFloat64(c, pv, n, vals.as_ptr(), nv)
+                        }
+                    };
+                    o.check(Op::Set, s, None)
+                }
+                5 => {
+                    let vr = [5u32, 6][rng.below(2) as usize];
+                    let x = [0i32, 1, 2, 3, 50, 100, -4][rng.below(7) as usize];
+                    let s = match v {
+                        Version::Fmi2 => f2::fmi2SetInteger(c, &vr, 1, &x),
+                        Version::Fmi3 if vr == 5 => f3::fmi3SetInt64(c, &vr, 1, &i64::from(x), 1),
+                        Version::Fmi3 => f3::fmi3SetInt32(c, &vr, 1, &x, 1),
+                    };
+                    o.check(Op::Set, s, None)
+                }
+                6 | 7 => {
+                    let n = rng.below(5) as usize;
+                    let vrs: Vec<u32> = (0..n).map(|_| random_vr(&mut rng)).collect();
+                    let mut out = vec![0.0f64; 64];
+                    let s = match v {
+                        Version::Fmi2 => f2::fmi2GetReal(c, vrs.as_ptr(), n, out.as_mut_ptr()),
+                        Version::Fmi3 => {
+                            let nv = rng.below(30) as usize;
+                            f3::fmi3GetFloat64(c, vrs.as_ptr(), n, out.as_mut_ptr(), nv)
+                        }
+                    };
+                    o.check(Op::Get, s, None)
+                }
+                8..=10 => {
+                    let h = match rng.below(10) {
+                        0 => -1e-3,
+                        1 => 0.0,
+                        2 => f64::NAN,
+                        _ => 1e-4 + rng.f64() * 3e-3,
+                    };
+                    let t = if rng.chance(5) { time + 0.5 } else { time };
+                    let s = match v {
+                        Version::Fmi2 => f2::fmi2DoStep(c, t, h, 1),
+                        Version::Fmi3 => {
+                            let (mut a, mut b, mut e, mut l) = (0u8, 0u8, 0u8, 0.0);
+                            f3::fmi3DoStep(c, t, h, 1, &mut a, &mut b, &mut e, &mut l)
+                        }
+                    };
+                    if s < ERROR && s != DISCARD {
+                        time += h;
+                    }
+                    let next = if s == DISCARD && v == Version::Fmi2 {
+                        Some(State::StepFailed)
+                    } else {
+                        None
+                    };
+                    o.check(Op::DoStep, s, next)
+                }
+                11 => {
+                    let s = match v {
+                        Version::Fmi2 => f2::fmi2Terminate(c),
+                        Version::Fmi3 => f3::fmi3Terminate(c),
+                    };
+                    o.check(Op::Terminate, s, Some(State::Terminated))
+                }
+                12 => {
+                    let s = match v {
+                        Version::Fmi2 => f2::fmi2Reset(c),
+                        Version::Fmi3 => f3::fmi3Reset(c),
+                    };
+                    time = 0.0;
+                    o.check(Op::Reset, s, Some(State::Instantiated))
+                }
+                13 => {
+                    let mut st = null_mut();
+                    let before = o.state;
+                    let s = match v {
+                        Version::Fmi2 => f2::fmi2GetFMUstate(c, &mut st),
+                        Version::Fmi3 => f3::fmi3GetFMUState(c, &mut st),
+                    };
+                    if !st.is_null() {
+                        o.saved.push((st, before, time));
+                    }
+                    o.check(Op::GetFmuState, s, None)
+                }
+                14 if !o.saved.is_empty() => {
+                    let k = rng.below(o.saved.len() as u64) as usize;
+                    let (st, saved_state, saved_time) = o.saved[k];
+                    let s = match v {
+                        Version::Fmi2 => f2::fmi2SetFMUstate(c, st),
+                        Version::Fmi3 => f3::fmi3SetFMUState(c, st),
+                    };
+                    let r = o.check(Op::SetFmuState, s, Some(saved_state));
+                    if s == 0 {
+                        // The FMU's time is part of its state.
+                        time = saved_time;
+                    }
+                    r
+                }
+                15 if !o.saved.is_empty() => {
+                    let k = rng.below(o.saved.len() as u64) as usize;
+                    let (mut st, label, t) = o.saved.swap_remove(k);
+                    let s = match v {
+                        Version::Fmi2 => f2::fmi2FreeFMUstate(c, &mut st),
+                        Version::Fmi3 => f3::fmi3FreeFMUState(c, &mut st),
+                    };
+                    let r = o.check(Op::FreeFmuState, s, None);
+                    if !st.is_null() {
+                        // Not freed (refused in this state): free it at the end.
+                        o.saved.push((st, label, t));
+                    }
+                    r
+                }
+                _ => Ok(()),
+            }
+        };
+        if std::env::var("FMI_SEQ_TRACE").is_ok() {
+            let actual =
+                unsafe { &*(c as *const fmu_shell::Instance<viscoelastic_spine::SpineModel>) }
+                    .state();
+            eprintln!(
+                "{step}: pick {pick} -> oracle {:?} actual {actual:?} saved {:?}",
+                o.state, o.saved
+            );
+        }
+        if let Err(e) = result {
+            panic!("seed {seed} {v:?} call {step}: {e}");
+        }
+    }
+    unsafe {
+        for (mut st, _, _) in o.saved.drain(..) {
+            // Reset first: freeing states is legal in every state after that.
+            match v {
+                Version::Fmi2 => {
+                    f2::fmi2Reset(c);
+                    assert_eq!(f2::fmi2FreeFMUstate(c, &mut st), 0);
+                }
+                Version::Fmi3 => {
+                    f3::fmi3Reset(c);
+                    assert_eq!(f3::fmi3FreeFMUState(c, &mut st), 0);
+                }
+            }
+        }
+        match v {
+            Version::Fmi2 => f2::fmi2FreeInstance(c),
+            Version::Fmi3 => f3::fmi3FreeInstance(c),
+        }
+    }
+}
+
+#[test]
+fn random_call_sequences_follow_the_state_table() {
+    if let Ok(seed) = std::env::var("FMI_SEQ_SEED") {
+        let seed: u64 = seed.parse().unwrap();
+        run_sequence(seed, Version::Fmi2, 40);
+        run_sequence(seed, Version::Fmi3, 40);
+        return;
+    }
+    for seed in 0..3000 {
+        run_sequence(seed, Version::Fmi2, 60);
+        run_sequence(seed, Version::Fmi3, 60);
+    }
+}
+
+#[test]
+fn mutated_fmu_states_are_refused() {
+    for v in [Version::Fmi2, Version::Fmi3] {
+        let name = CString::new("m").unwrap();
+        let tok = token();
+        unsafe {
+            let c = match v {
+                Version::Fmi2 => {
+                    let cb = fmu_shell::ffi::Fmi2CallbackFunctions {
+                        logger: None,
+                        allocate_memory: None,
+                        free_memory: None,
+                        step_finished: None,
+                        component_environment: null_mut(),
+                    };
+                    f2::fmi2Instantiate(name.as_ptr(), 1, tok.as_ptr(), null(), &cb, 0, 0)
+                }
+                Version::Fmi3 => f3::fmi3InstantiateCoSimulation(
+                    name.as_ptr(),
+                    tok.as_ptr(),
+                    null(),
+                    0,
+                    0,
+                    0,
+                    0,
+                    null(),
+                    0,
+                    null_mut(),
+                    Some(quiet3),
+                    null(),
+                ),
+            };
+            let step_mode = |c| match v {
+                Version::Fmi2 => {
+                    assert_eq!(f2::fmi2EnterInitializationMode(c), 0);
+                    assert_eq!(f2::fmi2ExitInitializationMode(c), 0);
+                }
+                Version::Fmi3 => {
+                    assert_eq!(f3::fmi3EnterInitializationMode(c, 0, 0.0, 0.0, 0, 0.0), 0);
+                    assert_eq!(f3::fmi3ExitInitializationMode(c), 0);
+                }
+            };
+            step_mode(c);
+            let a = 9.81f64;
+            match v {
+                Version::Fmi2 => {
+                    f2::fmi2SetReal(c, &1, 1, &a);
+                    f2::fmi2DoStep(c, 0.0, 0.01, 1);
+                }
+                Version::Fmi3 => {
+                    f3::fmi3SetFloat64(c, &1, 1, &a, 1);
+                    let (mut x, mut y, mut z, mut l) = (0u8, 0u8, 0u8, 0.0);
+                    f3::fmi3DoStep(c, 0.0, 0.01, 1, &mut x, &mut y, &mut z, &mut l);
+                }
+            }
+            let mut st = null_mut();
+            let mut size = 0;
+            let bytes = match v {
+                Version::Fmi2 => {
+                    assert_eq!(f2::fmi2GetFMUstate(c, &mut st), 0);
+                    assert_eq!(f2::fmi2SerializedFMUstateSize(c, st, &mut size), 0);
+                    let mut b = vec![0u8; size];
+                    assert_eq!(
+                        f2::fmi2SerializeFMUstate(c, st, b.as_mut_ptr().cast(), size),
+                        0
+                    );
+                    assert_eq!(f2::fmi2FreeFMUstate(c, &mut st), 0);
+                    b
+                }
+                Version::Fmi3 => {
+                    assert_eq!(f3::fmi3GetFMUState(c, &mut st), 0);
+                    assert_eq!(f3::fmi3SerializedFMUStateSize(c, st, &mut size), 0);
+                    let mut b = vec![0u8; size];
+                    assert_eq!(f3::fmi3SerializeFMUState(c, st, b.as_mut_ptr(), size), 0);
+                    assert_eq!(f3::fmi3FreeFMUState(c, &mut st), 0);
+                    b
+                }
+            };
+            let mut rng = Rng(77);
+            for k in 0..3000 {
+                let mut m = bytes.clone();
+                match k % 4 {
+                    0 => m.truncate(rng.below(bytes.len() as u64) as usize),
+                    1 => {
+                        let i = rng.below(m.len() as u64) as usize;
+                        m[i] ^= 1 << rng.below(8);
+                    }
+                    2 => m.extend((0..1 + rng.below(16)).map(|_| rng.next() as u8)),
+                    _ => {
+                        for _ in 0..1 + rng.below(8) {
+                            let i = rng.below(m.len() as u64) as usize;
+                            m[i] = rng.next() as u8;
+                        }
+                    }
+                }
+                if m == bytes {
+                    continue;
+                }
+                let mut out = null_mut();
+                let s = match v {
+                    Version::Fmi2 => {
+                        f2::fmi2DeSerializeFMUstate(c, m.as_ptr().cast(), m.len(), &mut out)
+                    }
+                    Version::Fmi3 => f3::fmi3DeserializeFMUState(c, m.as_ptr(), m.len(), &mut out),
+                };
+                assert_eq!(s, ERROR, "mutation {k} was accepted");
+                assert!(out.is_null());
+                // Error leaves the instance in Error; Reset brings it back for the next try.
+                match v {
+                    Version::Fmi2 => assert_eq!(f2::fmi2Reset(c), 0),
+                    Version::Fmi3 => assert_eq!(f3::fmi3Reset(c), 0),
+                }
+            }
+            // The original bytes still restore.
+            let mut out = null_mut();
+            let s = match v {
+                Version::Fmi2 => {
+                    f2::fmi2DeSerializeFMUstate(c, bytes.as_ptr().cast(), bytes.len(), &mut out)
+                }
+                Version::Fmi3 => {
+                    f3::fmi3DeserializeFMUState(c, bytes.as_ptr(), bytes.len(), &mut out)
+                }
+            };
+            assert_eq!(s, 0);
+            match v {
+                Version::Fmi2 => {
+                    assert_eq!(f2::fmi2SetFMUstate(c, out), 0);
+                    assert_eq!(f2::fmi2FreeFMUstate(c, &mut out), 0);
+                    f2::fmi2FreeInstance(c);
+                }
+                Version::Fmi3 => {
+                    assert_eq!(f3::fmi3SetFMUState(c, out), 0);
+                    assert_eq!(f3::fmi3FreeFMUState(c, &mut out), 0);
+                    f3::fmi3FreeInstance(c);
+                }
+            }
+        }
+    }
+}
