@@ -233,21 +233,59 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// Checks every value reference and returns the number of values they address. The calls
+    /// that follow resolve again instead of collecting targets, so that no call allocates.
+    fn count_values(
+        &mut self,
+        f: &str,
+        label: &str,
+        accepts: &[VarType],
+        vrs: &[u32],
+        settable: bool,
+    ) -> Result<usize, Status> {
+        let mut needed = 0;
+        for &vr in vrs {
+            if settable {
+                M::panic_hook(vr);
+            }
+            let t = self.lookup(f, vr, label, accepts)?;
+            if settable {
+                if let Err(m) = self.settable(&t) {
+                    return Err(self.error(format!("{f}: {m}")));
+                }
+            }
+            needed += t.count();
+        }
+        Ok(needed)
+    }
+
+    fn target(&mut self, f: &str, vr: u32) -> Result<Target, Status> {
+        match self.resolve(vr) {
+            Some(t) => Ok(t),
+            None => Err(self.error(format!("{f}: unknown value reference {vr}"))),
+        }
+    }
+
     /// Reads Float64 variables (whole arrays in FMI 3.0, elements in FMI 2.0).
     pub fn get_f64(&mut self, f: &str, label: &str, vrs: &[u32], values: &mut [f64]) -> Status {
-        let mut targets = Vec::with_capacity(vrs.len());
-        for &vr in vrs {
-            match self.lookup(f, vr, label, &[VarType::Float64]) {
-                Ok(t) => targets.push(t),
-                Err(s) => return s,
-            }
+        match self.try_get_f64(f, label, vrs, values) {
+            Ok(()) => Status::Ok,
+            Err(s) => s,
         }
-        let needed: usize = targets.iter().map(Target::count).sum();
-        if let Err(s) = self.check_count(f, needed, values.len()) {
-            return s;
-        }
+    }
+
+    fn try_get_f64(
+        &mut self,
+        f: &str,
+        label: &str,
+        vrs: &[u32],
+        values: &mut [f64],
+    ) -> Result<(), Status> {
+        let needed = self.count_values(f, label, &[VarType::Float64], vrs, false)?;
+        self.check_count(f, needed, values.len())?;
         let mut pos = 0;
-        for t in targets {
+        for &vr in vrs {
+            let t = self.target(f, vr)?;
             let n = t.count();
             let out = &mut values[pos..pos + n];
             let result = if t.var.causality == Causality::Independent {
@@ -262,11 +300,11 @@ impl<M: Model> Instance<M> {
                 self.model.get_f64(t.var.value_reference, out)
             };
             if let Err(m) = result {
-                return self.error(format!("{f}: {m}"));
+                return Err(self.error(format!("{f}: {m}")));
             }
             pos += n;
         }
-        Status::Ok
+        Ok(())
     }
 
     /// Reads Int32 or Enumeration variables as i64 (the shell narrows for Int32 and FMI 2.0).
@@ -330,48 +368,39 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn set_targets(
-        &mut self,
-        f: &str,
-        label: &str,
-        accepts: &[VarType],
-        vrs: &[u32],
-        given: usize,
-    ) -> Result<Vec<Target>, Status> {
-        let mut targets = Vec::with_capacity(vrs.len());
-        for &vr in vrs {
-            M::panic_hook(vr);
-            let t = self.lookup(f, vr, label, accepts)?;
-            if let Err(m) = self.settable(&t) {
-                return Err(self.error(format!("{f}: {m}")));
-            }
-            targets.push(t);
-        }
-        let needed: usize = targets.iter().map(Target::count).sum();
-        self.check_count(f, needed, given)?;
-        Ok(targets)
-    }
-
     /// Sets Float64 inputs and parameters. Nothing is taken when any value is refused before
     /// the model sees it; a NaN or infinity gives Discard.
     pub fn set_f64(&mut self, f: &str, label: &str, vrs: &[u32], values: &[f64]) -> Status {
-        let targets = match self.set_targets(f, label, &[VarType::Float64], vrs, values.len()) {
-            Ok(t) => t,
-            Err(s) => return s,
-        };
+        match self.try_set_f64(f, label, vrs, values) {
+            Ok(s) => s,
+            Err(s) => s,
+        }
+    }
+
+    fn try_set_f64(
+        &mut self,
+        f: &str,
+        label: &str,
+        vrs: &[u32],
+        values: &[f64],
+    ) -> Result<Status, Status> {
+        let needed = self.count_values(f, label, &[VarType::Float64], vrs, true)?;
+        self.check_count(f, needed, values.len())?;
         let mut pos = 0;
-        for t in &targets {
+        for &vr in vrs {
+            let t = self.target(f, vr)?;
             let n = t.count();
             if let Some(bad) = values[pos..pos + n].iter().find(|x| !x.is_finite()) {
-                let name = self.display(t);
-                return self.discard(format!(
+                let name = self.display(&t);
+                return Ok(self.discard(format!(
                     "{f}: refused the non-finite value {bad} for {name}; nothing was set, the previous values are kept"
-                ));
+                )));
             }
             pos += n;
         }
         let mut pos = 0;
-        for t in targets {
+        for &vr in vrs {
+            let t = self.target(f, vr)?;
             let n = t.count();
             let vr = t.var.value_reference;
             let result = if let Some(i) = t.element {
@@ -387,11 +416,11 @@ impl<M: Model> Instance<M> {
                 self.model.set_f64(vr, &values[pos..pos + n])
             };
             if let Err(m) = result {
-                return self.error(format!("{f}: {m}"));
+                return Err(self.error(format!("{f}: {m}")));
             }
             pos += n;
         }
-        Status::Ok
+        Ok(Status::Ok)
     }
 
     pub fn set_int(
@@ -402,12 +431,19 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         values: &[i64],
     ) -> Status {
-        let targets = match self.set_targets(f, label, accepts, vrs, values.len()) {
-            Ok(t) => t,
+        let needed = match self.count_values(f, label, accepts, vrs, true) {
+            Ok(n) => n,
             Err(s) => return s,
         };
+        if let Err(s) = self.check_count(f, needed, values.len()) {
+            return s;
+        }
         let mut pos = 0;
-        for t in targets {
+        for &vr in vrs {
+            let t = match self.target(f, vr) {
+                Ok(t) => t,
+                Err(s) => return s,
+            };
             let n = t.count();
             let vr = t.var.value_reference;
             let result = if let Some(i) = t.element {
