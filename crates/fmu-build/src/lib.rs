@@ -1175,8 +1175,14 @@ pub fn fmi2_description(fmi3_xml: &str) -> Result<String, Error> {
             o.push_str("    <ScalarVariable");
             attr(&mut o, "name", &name);
             attr(&mut o, "valueReference", &vr.to_string());
-            if let Some(desc) = &v.description {
-                attr(&mut o, "description", desc);
+            match (&v.description, v.is_array) {
+                (Some(desc), true) => attr(
+                    &mut o,
+                    "description",
+                    &format!("{desc} (element {} of {})", i + 1, v.len),
+                ),
+                (Some(desc), false) => attr(&mut o, "description", desc),
+                (None, _) => {}
             }
             attr(&mut o, "causality", v.causality.as_str());
             attr(&mut o, "variability", v.variability.as_str());
