@@ -11,7 +11,8 @@ The input is a piecewise-linear base acceleration given by its corners ``(t, val
 given twice is a jump). The communication grid always contains the corners, so that with FMI 2.0
 (``fmi2SetRealInputDerivatives``, order 1) every step receives its exact linear input. FMI 3.0 has
 no input derivatives: its input is held over a step, and we hold the step's mean value (the value
-at its midpoint), which keeps the error second order in the communication step.
+at its midpoint), splitting the steps over a sloped input to at most the FMU's internal step
+(`internalStepSize`); the outputs then come at those extra points too.
 """
 
 from __future__ import annotations
@@ -288,6 +289,7 @@ class Spine:
 
         The communication points are `times` if given (they must start at 0 and contain the
         corners inside the run for an exact FMI 2.0 input), else 0, dt, ..., stop plus the corners.
+        With FMI 3.0, steps over a sloped input are split (see the module's doc).
         Returns numpy arrays keyed by variable name at the communication points, plus `time`,
         `baseAcceleration` and (with `stress`) `stress` of shape (n, 11), x = 0 first.
         """
@@ -301,6 +303,8 @@ class Spine:
             if t[0] != 0.0:
                 raise ValueError("the first communication point must be 0")
         s = self._start(params, stop=float(t[-1]))
+        if not self.fmi2:
+            t = self._refine_held(t, schedule)
         names = list(outputs)
         read = self._get(names, stress)
         rows = np.empty((len(t), len(names) + (STATIONS if stress else 0)))
@@ -336,6 +340,18 @@ class Spine:
         if stress:
             result["stress"] = rows[:, len(names) :]
         return result
+
+    def _refine_held(self, t, schedule):
+        """FMI 3.0 holds the input over a step: split the steps over a sloped input to at most
+        the FMU's internal step, so that holding errs by at most half an internal step's rise."""
+        h = float(self._get(("internalStepSize",), stress=False)()[0])
+        points = [float(t[0])]
+        for a, b in zip(t[:-1], t[1:]):
+            if schedule.after(float(a))[1] != 0.0 and b - a > h:
+                n = int(np.ceil((b - a) / h))
+                points.extend(float(a + (b - a) * k / n) for k in range(1, n))
+            points.append(float(b))
+        return np.array(points)
 
     def close(self):
         if self._slave is not None:
