@@ -17,6 +17,14 @@ use std::fmt;
 
 mod raw;
 
+/// The log categories the runtime (`fmu-shell`) logs under; every description must declare them.
+pub const RUNTIME_LOG_CATEGORIES: [&str; 4] = [
+    "logStatusWarning",
+    "logStatusDiscard",
+    "logStatusError",
+    "logCalls",
+];
+
 /// Why a model description was refused. The message names the variable or element at fault.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Error(pub String);
@@ -579,6 +587,15 @@ pub fn parse(xml: &str) -> Result<Description, Error> {
                 return err(format!("log category \"{name}\" is defined twice"));
             }
             log_categories.push((name, c.description.clone()));
+        }
+    }
+
+    for required in RUNTIME_LOG_CATEGORIES {
+        if !log_categories.iter().any(|(n, _)| n == required) {
+            return err(format!(
+                "LogCategories must declare \"{required}\": fmu-shell logs under {}",
+                RUNTIME_LOG_CATEGORIES.join(", ")
+            ));
         }
     }
 

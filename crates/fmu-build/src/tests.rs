@@ -356,3 +356,27 @@ fn screaming_case() {
     assert_eq!(screaming("time"), "TIME");
     assert_eq!(snake("Material"), "material");
 }
+
+#[test]
+fn runtime_log_categories_are_required() {
+    let msg = refused(&edited(
+        "    <Category name=\"logCalls\" description=\"Trace of the FMI calls\"/>\n",
+        "",
+    ));
+    assert!(
+        msg.contains("LogCategories must declare \"logCalls\""),
+        "{msg}"
+    );
+}
+
+#[test]
+fn unknown_annotation_setting_is_refused() {
+    let msg = refused(&edited(
+        "fmi2.canInterpolateInputs=true",
+        "fmi2.canInterpolateInputs=true fmi2.frobnicate=1",
+    ));
+    assert!(
+        msg.contains("unknown setting \"fmi2.frobnicate=1\""),
+        "{msg}"
+    );
+}

@@ -8,6 +8,31 @@
 //! - two thin C-ABI shells, [`fmi2`] and [`fmi3`], that turn pointers into slices (through the one
 //!   pointer-helper module, [`ffi`]), catch every panic and map statuses. The exported symbols come
 //!   from [`export_fmu!`], invoked once per FMU library.
+//!
+//! ```text
+//! host ──fmi2DoStep(c, t, h, _)──> fmi2_exports::fmi2DoStep      (export_fmu!, one per library)
+//!                                    └─ fmi2::do_step::<M>         (catch_unwind, null/magic/version
+//!                                         │                         check of c: ffi::with_instance)
+//!                                         ├─ Instance::begin       (table: legal in this state? else
+//!                                         │                         Error "fmi2DoStep: not allowed in
+//!                                         │                         state X", state := Error)
+//!                                         └─ Instance::do_step     (h > 0, t == time within 1e-9 rel.,
+//!                                              │                    stop time; Discard keeps the state)
+//!                                              └─ M::step(h)       (the model, e.g. Rod::advance)
+//! fmi2GetReal(c, vr[], n, v[]) ─> ffi::slice (NULL with n > 0 is Error) ─> Instance::get_f64
+//!                                  (value reference -> VarInfo, type, count) ─> M::get_f64
+//! fmi3GetFMUState / fmi2GetFMUstate ─> Instance::save_state ─> blob::encode(M::encode_state)
+//! ```
+//!
+//! # A new FMU
+//! 1. Write its FMI 3.0 `modelDescription.xml` (declare the log categories
+//!    `fmu_build::RUNTIME_LOG_CATEGORIES`; units only through `Float64Type`s).
+//! 2. A `build.rs` that writes `fmu_build::rust_tables(&xml)` to `$OUT_DIR` (and fails on
+//!    `Err`); `include!` it in the model file: it gives `MODEL: ModelInfo`, `vr::*`, `start::*`
+//!    and one module per enumeration type.
+//! 3. Implement [`Model`] for the model (`const INFO: ModelInfo = MODEL;`) and invoke
+//!    `fmu_shell::export_fmu!(MyModel);` once. The library (crate-type `cdylib`) then exports
+//!    every function of both headers; `fmu_build::fmi2_description` gives the FMI 2.0 XML.
 
 pub mod blob;
 pub mod ffi;
