@@ -141,7 +141,7 @@ pub unsafe fn string(p: *const c_char) -> Option<String> {
 /// An array of C strings (`const char* const[]`); `None` if the array or an entry is null.
 ///
 /// # Safety
-/// As [`slice`] for the array, as [`string`] for every entry.
+/// As [`slice()`] for the array, as [`string`] for every entry.
 pub unsafe fn strings(p: *const *const c_char, n: usize) -> Option<Vec<String>> {
     // SAFETY: forwarded contract.
     let ptrs = unsafe { slice(p, n) }?;

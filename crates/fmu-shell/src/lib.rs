@@ -19,7 +19,7 @@
 //!                                         └─ Instance::do_step     (h > 0, t == time within 1e-9 rel.,
 //!                                              │                    stop time; Discard keeps the state)
 //!                                              └─ M::step(h)       (the model, e.g. Rod::advance)
-//! fmi2GetReal(c, vr[], n, v[]) ─> ffi::slice (NULL with n > 0 is Error) ─> Instance::get_f64
+//! fmi2GetReal(c, vr[], n, v[]) ─> ffi::slice() (NULL with n > 0 is Error) ─> Instance::get_f64
 //!                                  (value reference -> VarInfo, type, count) ─> M::get_f64
 //! fmi3GetFMUState / fmi2GetFMUstate ─> Instance::save_state ─> blob::encode(M::encode_state)
 //! ```
