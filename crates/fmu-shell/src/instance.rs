@@ -519,7 +519,14 @@ impl<M: Model> Instance<M> {
         match self.model.exit_initialization() {
             Ok(()) => {
                 self.state = State::StepMode;
-                Status::Ok
+                // Parameters outside the model's validity range are worth a warning right away.
+                match self.model.validity_warning() {
+                    Some(w) => {
+                        self.log(Status::Warning, "logStatusWarning", &format!("{f}: {w}"));
+                        Status::Warning
+                    }
+                    None => Status::Ok,
+                }
             }
             Err(m) => self.error(format!("{f}: {m}")),
         }

@@ -172,7 +172,8 @@ pub trait Model: Sized + Send + 'static {
     fn step(&mut self, h: f64) -> Result<(), StepFailure>;
     /// Time since the start of the simulation.
     fn time(&self) -> f64;
-    /// A warning to log once, when the solution leaves the model's validity range.
+    /// A warning to log once, when the solution (after a step) or the parameters (at the end of
+    /// initialization) leave the model's validity range.
     fn validity_warning(&mut self) -> Option<String> {
         None
     }
