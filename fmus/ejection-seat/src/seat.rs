@@ -80,7 +80,7 @@ impl Default for SeatParams {
         SeatParams {
             seat_mass: 80.0,
             occupant_mass: 45.0,
-            spine_mass: 29.972_855_4,
+            spine_mass: 29.972_873_76,
             cushion_stiffness: 4.0e5,
             cushion_damping: 2.0e3,
             catapult_thrust: 26_300.0,
