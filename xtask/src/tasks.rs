@@ -50,9 +50,10 @@ fn test_steps(ctx: &Ctx, timings: &mut Timings) -> Result<(), String> {
         },
     )?;
     let fmus = timings.step("build the FMUs (cargo xtask fmu)", || fmu::build(ctx))?;
-    timings.step("cargo test --workspace", || {
+    timings.step("cargo test --workspace --no-fail-fast", || {
         run(with_fmus(
-            &mut ctx.cargo(["test", "--workspace"]),
+            // Every test binary runs, so one failure does not hide the others; the step still fails.
+            &mut ctx.cargo(["test", "--workspace", "--no-fail-fast"]),
             ctx,
             &fmus,
         ))
