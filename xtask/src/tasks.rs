@@ -96,3 +96,25 @@ pub fn demo(ctx: &Ctx) -> Result<(), String> {
     timings.print();
     Ok(())
 }
+
+pub fn bench(ctx: &Ctx, args: &[String]) -> Result<(), String> {
+    let mut timings = Timings::default();
+    let fmus = timings.step("build the FMUs (cargo xtask fmu)", || fmu::build(ctx))?;
+    let script = ctx.root.join("bench").join("run.py");
+    if !script.is_file() {
+        return Err(format!("{} does not exist", script.display()));
+    }
+    timings.step("benchmarks (bench/run.py)", || {
+        run(with_fmus(
+            Command::new(ctx.venv_python())
+                .arg(&script)
+                .args(args)
+                .env("MPLBACKEND", "Agg")
+                .current_dir(&ctx.root),
+            ctx,
+            &fmus,
+        ))
+    })?;
+    timings.print();
+    Ok(())
+}
