@@ -8,10 +8,9 @@
 use std::path::PathBuf;
 
 fn main() {
+    // Cargo fails the build on `cargo::error` and shows the message as the error.
     if let Err(e) = run() {
-        eprintln!("error: {e}");
         println!("cargo::error={e}");
-        std::process::exit(1);
     }
 }
 
