@@ -188,13 +188,16 @@ pub unsafe fn free_handle<M: Model>(c: *mut c_void) {
         return;
     }
     let p: *mut Instance<M> = c.cast();
-    // SAFETY: per the contract `p` came from Box::into_raw of an Instance<M> and is still live.
-    let mut boxed = unsafe { Box::from_raw(p) };
-    if boxed.magic != INSTANCE_MAGIC {
-        // Not one of ours: leak it rather than free foreign memory.
-        std::mem::forget(boxed);
+    if !p.is_aligned() {
         return;
     }
+    // SAFETY: per the contract `p` is a live instance; reading its tag first means that an
+    // obviously foreign (or already freed and reused) pointer is left alone, not freed.
+    if unsafe { (*p).magic } != INSTANCE_MAGIC {
+        return;
+    }
+    // SAFETY: per the contract `p` came from Box::into_raw of an Instance<M> and is still live.
+    let mut boxed = unsafe { Box::from_raw(p) };
     boxed.magic = 0;
     drop(boxed);
 }

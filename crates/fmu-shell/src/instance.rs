@@ -737,19 +737,24 @@ impl<M: Model> Instance<M> {
     /// Checks a serialized state completely (the model decodes it into a scratch model) without
     /// touching this instance's state.
     pub fn check_serialized(&mut self, f: &str, bytes: &[u8]) -> Status {
-        let result = blob::decode(bytes, M::INFO.instantiation_token).and_then(|(h, payload)| {
-            if !State::of(self.version).contains(&h.state) {
-                return Err(format!(
-                    "the FMU state was saved in state {}, which this FMI version does not have",
-                    h.state.name(self.version)
-                ));
-            }
-            let mut scratch = M::instantiate();
-            scratch.decode_state(payload)
-        });
-        match result {
+        match check_state_bytes::<M>(self.version, bytes) {
             Ok(()) => Status::Ok,
             Err(m) => self.error(format!("{f}: {m}")),
         }
     }
+}
+
+/// The complete check of a serialized FMU state, as `DeserializeFMUState` does it: format,
+/// checksum, instantiation token, instance state, and the model's own decoding (into a scratch
+/// model). The entry point for fuzzing the deserializer.
+pub fn check_state_bytes<M: Model>(version: Version, bytes: &[u8]) -> Result<(), String> {
+    let (h, payload) = blob::decode(bytes, M::INFO.instantiation_token)?;
+    if !State::of(version).contains(&h.state) {
+        return Err(format!(
+            "the FMU state was saved in state {}, which this FMI version does not have",
+            h.state.name(version)
+        ));
+    }
+    let mut scratch = M::instantiate();
+    scratch.decode_state(payload)
 }

@@ -41,7 +41,7 @@ pub mod fmi3;
 mod instance;
 pub mod table;
 
-pub use instance::{Instance, Version};
+pub use instance::{check_state_bytes, Instance, Status, Version};
 pub use table::{Op, State};
 
 /// Scalar type of a variable.
