@@ -58,6 +58,9 @@ pub struct SpineModel {
     input: f64,
     input_derivative: f64,
     strain_warned: bool,
+    /// The host's start time: the rod starts at 0, the peak times are reported on the host's
+    /// clock.
+    start_time: f64,
 }
 
 const ZERO: Outputs = Outputs {
@@ -126,6 +129,7 @@ impl Model for SpineModel {
             input: start::BASE_ACCELERATION,
             input_derivative: 0.0,
             strain_warned: false,
+            start_time: 0.0,
         }
     }
 
@@ -147,10 +151,10 @@ impl Model for SpineModel {
             vr::HIP_STRESS => o.stress[0],
             vr::SPINE_COMPRESSION => o.compression,
             vr::PEAK_HEAD_ACCELERATION => peak(|p| p.head_acceleration),
-            vr::PEAK_HEAD_ACCELERATION_TIME => peak(|p| p.head_acceleration_time),
+            vr::PEAK_HEAD_ACCELERATION_TIME => self.start_time + peak(|p| p.head_acceleration_time),
             vr::PEAK_COMPRESSIVE_STRESS => peak(|p| p.compressive_stress),
             vr::PEAK_STRESS_POSITION => peak(|p| p.compressive_stress_position),
-            vr::PEAK_STRESS_TIME => peak(|p| p.compressive_stress_time),
+            vr::PEAK_STRESS_TIME => self.start_time + peak(|p| p.compressive_stress_time),
             vr::STRESS => return put_stress(out, &o.stress),
             other => return Err(format!("no Float64 variable has value reference {other}")),
         };
@@ -268,6 +272,10 @@ impl Model for SpineModel {
             other => return Err(format!("value reference {other} is not an output")),
         };
         put(out, v)
+    }
+
+    fn set_start_time(&mut self, start_time: f64) {
+        self.start_time = start_time;
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {

@@ -804,3 +804,39 @@ fn wrong_token_and_other_interface_types_give_null() {
     let p = unsafe { CStr::from_ptr(f2::fmi2GetTypesPlatform()) };
     assert_eq!(p.to_str().unwrap(), "default");
 }
+
+#[test]
+fn peak_times_are_on_the_hosts_clock() {
+    for v in [V::Two, V::Three] {
+        let mut s = Slave::new(v);
+        let t0 = 2.5;
+        unsafe {
+            match v {
+                V::Two => {
+                    assert_eq!(f2::fmi2SetupExperiment(s.c, 0, 0.0, t0, 1, t0 + 0.2), OK);
+                    assert_eq!(f2::fmi2EnterInitializationMode(s.c), OK);
+                }
+                V::Three => assert_eq!(
+                    f3::fmi3EnterInitializationMode(s.c, 0, 0.0, t0, 1, t0 + 0.2),
+                    OK
+                ),
+            }
+        }
+        assert_eq!(s.exit_init(), OK);
+        s.t = t0;
+        let mut rod = Rod::new(RodParams::default()).unwrap();
+        for k in 0..200 {
+            let u = ramp(f64::from(k) * 1e-3);
+            s.set(BASE, u);
+            rod.set_input(u, 0.0).unwrap();
+            assert_eq!(s.step(1e-3), OK, "{}", s.last());
+            rod.advance(1e-3).unwrap();
+        }
+        assert_eq!(s.get(16), t0 + rod.peaks().head_acceleration_time);
+        assert_eq!(s.get(19), t0 + rod.peaks().compressive_stress_time);
+        assert!(s.get(16) > t0 && s.get(16) <= t0 + 0.2);
+        // Past the stop time: refused.
+        assert_eq!(s.step(1e-3), ERROR);
+        assert!(s.last().contains("passes the stop time"), "{}", s.last());
+    }
+}

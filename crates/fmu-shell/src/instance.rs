@@ -516,6 +516,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn exit_initialization_mode(&mut self, f: &str) -> Status {
+        self.model.set_start_time(self.start_time);
         match self.model.exit_initialization() {
             Ok(()) => {
                 self.state = State::StepMode;
@@ -728,6 +729,7 @@ impl<M: Model> Instance<M> {
         if let Err(m) = self.model.decode_state(payload) {
             return self.error(format!("{f}: {m}"));
         }
+        self.model.set_start_time(header.start_time);
         self.state = header.state;
         self.start_time = header.start_time;
         self.stop_time = header.stop_time;

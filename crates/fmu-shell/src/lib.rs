@@ -166,6 +166,12 @@ pub trait Model: Sized + Send + 'static {
         Err("output derivatives are not supported".into())
     }
 
+    /// The host's start time (the model's time 0), told before `exit_initialization` and after
+    /// an FMU state is restored; for outputs that report absolute times. Default: ignored.
+    fn set_start_time(&mut self, start_time: f64) {
+        let _ = start_time;
+    }
+
     /// End of initialization: validate the parameters and build the simulation state.
     fn exit_initialization(&mut self) -> Result<(), String>;
     /// Advances by `h > 0` (finite, checked by the instance).
