@@ -17,7 +17,7 @@ FMU generates from known constants (written to target/examples/fit/synthetic.csv
   (1/(2 f(0)))^2 (J^T J)^-1, J the model's sensitivity to (ln E, ln viscosity) at the fit and f(0)
   the noise density at zero (for Gaussian noise 1/(2 f(0)) = sigma sqrt(pi/2), sigma estimated from
   the residuals). A parametric bootstrap (refits to the fitted curve plus fresh noise of that
-  sigma) checks it;
+  sigma) checks it, and so do fits over other noise seeds (--seeds);
 - a 10 % overshoot at the end of the input ramp: fitted once with the measured input (no bias) and
   once with the ideal ramp the paper's program assumed, which biases the constants;
 - a family over plateau and onset rate (the paper's Figs. 6 and 7): each case with noise and an
@@ -248,6 +248,23 @@ def demo(spine, args, out, plt):
                                   rel_sd_viscosity=float(bs[1]))
         print(f"  parametric bootstrap ({args.bootstrap} refits): E {bs[0]:.3%}, viscosity "
               f"{bs[1]:.3%}")
+    if args.seeds:
+        # Coverage: the same fit over other noise draws; how often does +-2 sigma hold the truth?
+        draws, covered = [], 0
+        for k in range(args.seeds):
+            t, base, head = synthesize(spine, ramp(plateau, rise), noise=0.01, plateau=plateau,
+                                       seed=SEED + 1000 + k, cells=args.cells)
+            f = Fitter(spine, t, list(zip(t, base)), head, cells=args.cells)
+            fe, feta, _ = f.fit()
+            sd_e, sd_eta, _, _ = f.uncertainty(fe, feta)
+            z = np.log([fe / E_TRUE, feta / ETA_TRUE]) / [sd_e, sd_eta]
+            covered += int(np.all(np.abs(z) < 2))
+            draws.append(np.log([fe / E_TRUE, feta / ETA_TRUE]))
+        spread = np.std(draws, axis=0, ddof=1)
+        noisy["seeds"] = dict(n=args.seeds, rel_sd_youngsModulus=float(spread[0]),
+                              rel_sd_viscosity=float(spread[1]), covered_2sigma=covered)
+        print(f"  over {args.seeds} other noise seeds: fits scatter by E {spread[0]:.3%}, viscosity "
+              f"{spread[1]:.3%}; +-2 sigma covers the truth in {covered} of {args.seeds}")
     summary["noisy"] = noisy
     ax = axes[1]
     ax.plot(t * 1e3, head / G, ".", ms=2, label="synthetic measured head")
@@ -358,10 +375,14 @@ def main(argv=None):
     parser.add_argument("--cells", type=int, default=100)
     parser.add_argument("--quick", action="store_true", help="a smaller family, no bootstrap")
     parser.add_argument("--bootstrap", type=int, default=None,
-                        help="refits for the residual bootstrap (default 30, 0 with --quick)")
+                        help="refits for the parametric bootstrap (default 30, 0 with --quick)")
+    parser.add_argument("--seeds", type=int, default=None,
+                        help="noise draws for the coverage check (default 40, 0 with --quick)")
     args = parser.parse_args(argv)
     if args.bootstrap is None:
         args.bootstrap = 0 if args.quick else 30
+    if args.seeds is None:
+        args.seeds = 0 if args.quick else 40
     plt = fig_setup()
     out = output_dir("fit")
     begin = time.perf_counter()

@@ -22,6 +22,7 @@ import csv
 import itertools
 import json
 import logging
+import os
 import time
 from pathlib import Path
 
@@ -193,6 +194,7 @@ def main(argv=None):
         client.gather([client.submit(spine_module.run_batch, fmu_future, args.fmi, points[:1],
                                      cells=args.cells, workers=[w], pure=False) for w in workers])
         progress = not args.no_progress
+        load_before = os.getloadavg()
         timings = {}
         rows1, timings[1] = run_on(client, workers[:1], fmu_future, args.fmi, points, args.chunk,
                                    progress, "1 worker", args.cells)
@@ -208,6 +210,9 @@ def main(argv=None):
         if cluster is not None:
             cluster.close()
 
+    load = os.getloadavg()
+    print(f"  load average before/after: {load_before[0]:.2f} / {load[0]:.2f} on {os.cpu_count()} "
+          "cores (other work on the machine lowers the speed-up)")
     for k, secs in timings.items():
         print(f"  {k} worker{'s' if k > 1 else ''}: {len(points)} runs in {secs:.2f} s, "
               f"{len(points) / secs:.0f} runs/s")
@@ -228,7 +233,8 @@ def main(argv=None):
                    runs_per_second={str(k): len(points) / v for k, v in timings.items()},
                    speedup_1_to_2=speedup, dlf_max=float(dlf.max()), dlf_min=float(dlf.min()),
                    mode="monte-carlo" if args.monte_carlo else "grid", seed=args.seed,
-                   cells=args.cells)
+                   cells=args.cells, load_average=[load_before[0], load[0]],
+                   cpu_count=os.cpu_count())
     (out / "sweep.json").write_text(json.dumps(summary, indent=1))
     print(f"  dynamic load factor over the sweep: {dlf.min():.3f} .. {dlf.max():.3f}")
     print(f"Wrote {out}/results.csv, sweep_dlf.png" + ("" if args.monte_carlo else
