@@ -20,6 +20,9 @@ use description::{material, start, vr};
 /// Strain `|sigma| / E` beyond which the small-strain assumption no longer holds.
 pub const STRAIN_LIMIT: f64 = 0.1;
 
+/// The internal step must stay below this fraction of the relaxation time `viscosity / E`.
+pub const RESOLUTION_FRACTION: f64 = 0.1;
+
 /// Version of the byte layout of [`SpineModel::encode_state`].
 const STATE_VERSION: u8 = 1;
 
@@ -58,6 +61,7 @@ pub struct SpineModel {
     input: f64,
     input_derivative: f64,
     strain_warned: bool,
+    resolution_warned: bool,
     /// The host's start time: the rod starts at 0, the peak times are reported on the host's
     /// clock.
     start_time: f64,
@@ -129,6 +133,7 @@ impl Model for SpineModel {
             input: start::BASE_ACCELERATION,
             input_derivative: 0.0,
             strain_warned: false,
+            resolution_warned: false,
             start_time: 0.0,
         }
     }
@@ -284,6 +289,7 @@ impl Model for SpineModel {
             .map_err(|e| e.to_string())?;
         self.rod = Some(rod);
         self.strain_warned = false;
+        self.resolution_warned = false;
         Ok(())
     }
 
@@ -302,7 +308,24 @@ impl Model for SpineModel {
     }
 
     fn validity_warning(&mut self) -> Option<String> {
-        let strain = self.rod.as_ref()?.max_strain();
+        let rod = self.rod.as_ref()?;
+        let p = rod.params();
+        // The grid must resolve the Maxwell relaxation (README, "Resolution").
+        let relaxation = p.viscosity / p.youngs_modulus;
+        let dt = p.internal_step_size();
+        if !self.resolution_warned
+            && p.material == Material::Maxwell
+            && dt > RESOLUTION_FRACTION * relaxation
+        {
+            self.resolution_warned = true;
+            return Some(format!(
+                "internalStepSize = {dt:.3e} s is not well below the relaxation time \
+                 viscosity/youngsModulus = {relaxation:.3e} s (more than {RESOLUTION_FRACTION} of it): \
+                 the grid does not resolve the relaxation; use more cells (logged once; the \
+                 simulation goes on)"
+            ));
+        }
+        let strain = rod.max_strain();
         if self.strain_warned || strain <= STRAIN_LIMIT {
             return None;
         }

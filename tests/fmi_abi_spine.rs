@@ -840,3 +840,32 @@ fn peak_times_are_on_the_hosts_clock() {
         assert!(s.last().contains("passes the stop time"), "{}", s.last());
     }
 }
+
+#[test]
+fn unresolved_relaxation_is_warned_at_initialization() {
+    for v in [V::Two, V::Three] {
+        let mut s = Slave::new(v);
+        // viscosity 1e4 Pa s: relaxation time 8.4 ms; 5 cells: internal step 6 ms.
+        let on = unsafe {
+            match v {
+                V::Two => f2::fmi2SetDebugLogging(s.c, 1, 0, null()),
+                V::Three => f3::fmi3SetDebugLogging(s.c, 1, 0, null()),
+            }
+        };
+        assert_eq!(on, OK);
+        assert_eq!(s.set(VISCOSITY, 1e4), OK);
+        assert_eq!(s.set_int(CELLS, 5), OK);
+        s.init();
+        assert_eq!(s.exit_init(), WARNING);
+        assert!(
+            s.last().contains("is not well below the relaxation time"),
+            "{}",
+            s.last()
+        );
+        assert_eq!(s.step(1e-3), OK, "logged once");
+        // The default constants are well resolved.
+        let mut d = Slave::new(v);
+        d.init();
+        assert_eq!(d.exit_init(), OK);
+    }
+}
