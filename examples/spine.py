@@ -410,6 +410,7 @@ def ramp_peaks(spine: Spine, youngs_modulus, viscosity, rise, plateau, stop=0.3,
 
 def worker_spine(fmu_bytes: bytes, version: str) -> Spine:
     """A Spine per worker process, from the FMU's bytes (so that workers need no shared files)."""
+    import atexit
     import hashlib
     import tempfile
 
@@ -418,7 +419,14 @@ def worker_spine(fmu_bytes: bytes, version: str) -> Spine:
         folder = Path(tempfile.mkdtemp(prefix="spine-fmu-"))
         path = folder / "ViscoelasticSpine.fmu"
         path.write_bytes(fmu_bytes)
-        _WORKER_SPINES[key] = Spine(version, path)
+        spine = Spine(version, path)
+        _WORKER_SPINES[key] = spine
+
+        def cleanup():
+            spine.close()
+            shutil.rmtree(folder, ignore_errors=True)
+
+        atexit.register(cleanup)
     return _WORKER_SPINES[key]
 
 
