@@ -248,3 +248,23 @@ def test_sweep_reports_throughput_and_speedup(sweep):
     assert summary["dlf_max"] < 2.0
     png_ok(target_dir() / "examples" / "sweep" / "sweep_dlf.png")
     png_ok(target_dir() / "examples" / "sweep" / "sweep_stress.png")
+
+
+# -- the helper -------------------------------------------------------------------------------
+
+
+def test_helper_fmi3_held_input_follows_fmi2_exact_input():
+    """FMI 3.0 holds its input; the helper holds each step's mean over steps no longer than the
+    internal step, which keeps the head close to the FMI 2.0 run with the exact linear input."""
+    plateau = 4.5 * spine.G
+    corners = spine.ramp(plateau, 0.05)
+    with spine.Spine("2.0", fmu_path("2.0")) as a, spine.Spine("3.0", fmu_path("3.0")) as b:
+        exact = a.simulate(corners, 0.3, dt=1e-3)
+        held = b.simulate(corners, 0.3, dt=1e-3)
+    # The ramp's steps were split, and every requested point is still a communication point.
+    assert len(held["time"]) > len(exact["time"])
+    assert np.all(np.isin(exact["time"], held["time"]))
+    on_exact = np.isin(held["time"], exact["time"])
+    deviation = np.abs(held["headAcceleration"][on_exact] - exact["headAcceleration"])
+    assert deviation.max() < 5e-3 * plateau
+    assert np.abs(exact["headAcceleration"]).max() > 1.5 * plateau
