@@ -261,10 +261,14 @@ def test_helper_fmi3_held_input_follows_fmi2_exact_input():
     with spine.Spine("2.0", fmu_path("2.0")) as a, spine.Spine("3.0", fmu_path("3.0")) as b:
         exact = a.simulate(corners, 0.3, dt=1e-3)
         held = b.simulate(corners, 0.3, dt=1e-3)
+        h = b.calculated()["internalStepSize"]
     # The ramp's steps were split, and every requested point is still a communication point.
     assert len(held["time"]) > len(exact["time"])
     assert np.all(np.isin(exact["time"], held["time"]))
     on_exact = np.isin(held["time"], exact["time"])
     deviation = np.abs(held["headAcceleration"][on_exact] - exact["headAcceleration"])
-    assert deviation.max() < 5e-3 * plateau
+    # Holding the mean errs by at most half a step's rise, (plateau / rise) h / 2, in the input;
+    # the free end doubles what arrives.
+    assert deviation.max() <= plateau / 0.05 * h
+    assert deviation.max() > 0.0
     assert np.abs(exact["headAcceleration"]).max() > 1.5 * plateau
