@@ -316,19 +316,19 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         values: &mut [i64],
     ) -> Status {
-        let mut targets = Vec::with_capacity(vrs.len());
-        for &vr in vrs {
-            match self.lookup(f, vr, label, accepts) {
-                Ok(t) => targets.push(t),
-                Err(s) => return s,
-            }
-        }
-        let needed: usize = targets.iter().map(Target::count).sum();
+        let needed = match self.count_values(f, label, accepts, vrs, false) {
+            Ok(n) => n,
+            Err(s) => return s,
+        };
         if let Err(s) = self.check_count(f, needed, values.len()) {
             return s;
         }
         let mut pos = 0;
-        for t in targets {
+        for &vr in vrs {
+            let t = match self.target(f, vr) {
+                Ok(t) => t,
+                Err(s) => return s,
+            };
             let n = t.count();
             let out = &mut values[pos..pos + n];
             let result = if let Some(i) = t.element {
@@ -347,12 +347,12 @@ impl<M: Model> Instance<M> {
         Status::Ok
     }
 
-    /// Whether the variable may be set now; the message says why not.
+    /// Whether the variable may be set now; the message says why not (built only then: this
+    /// runs on every set).
     fn settable(&self, t: &Target) -> Result<(), String> {
         let v = t.var;
-        let name = self.display(t);
         if v.variability == Variability::Constant {
-            return Err(format!("cannot set constant {name}"));
+            return Err(format!("cannot set constant {}", self.display(t)));
         }
         match v.causality {
             Causality::Input => Ok(()),
@@ -360,11 +360,12 @@ impl<M: Model> Instance<M> {
                 State::Instantiated | State::InitializationMode => Ok(()),
                 _ if v.variability == Variability::Tunable => Ok(()),
                 _ => Err(format!(
-                    "cannot set fixed parameter {name} after initialization (state {})",
+                    "cannot set fixed parameter {} after initialization (state {})",
+                    self.display(t),
                     self.state_name()
                 )),
             },
-            other => Err(format!("cannot set {} {name}", other.as_str())),
+            other => Err(format!("cannot set {} {}", other.as_str(), self.display(t))),
         }
     }
 
@@ -598,35 +599,32 @@ impl<M: Model> Instance<M> {
         if !M::INFO.fmi2_can_interpolate_inputs {
             return self.unsupported(f, "canInterpolateInputs = false");
         }
-        let mut targets = Vec::with_capacity(vrs.len());
         for (k, &vr) in vrs.iter().enumerate() {
             let t = match self.lookup(f, vr, "Real", &[VarType::Float64]) {
                 Ok(t) => t,
                 Err(s) => return s,
             };
-            let name = self.display(&t);
-            if t.var.causality != Causality::Input {
+            if t.var.causality != Causality::Input || t.element.is_some() {
+                let name = self.display(&t);
                 return self.error(format!("{f}: {name} is not an input"));
             }
             if orders[k] != 1 {
+                let name = self.display(&t);
                 return self.error(format!(
                     "{f}: derivative order {} of {name} is not supported (only order 1)",
                     orders[k]
                 ));
             }
             if !values[k].is_finite() {
+                let name = self.display(&t);
                 return self.error(format!(
                     "{f}: refused the non-finite derivative {} of {name}; the previous one is kept",
                     values[k]
                 ));
             }
-            targets.push(t);
         }
-        for (k, t) in targets.iter().enumerate() {
-            if let Err(m) = self
-                .model
-                .set_input_derivative(t.var.value_reference, values[k])
-            {
+        for (k, &vr) in vrs.iter().enumerate() {
+            if let Err(m) = self.model.set_input_derivative(vr, values[k]) {
                 return self.error(format!("{f}: {m}"));
             }
         }
@@ -643,30 +641,34 @@ impl<M: Model> Instance<M> {
     ) -> Status {
         let max = M::INFO.max_output_derivative_order;
         let label = type_name(self.version, VarType::Float64);
-        let mut targets = Vec::with_capacity(vrs.len());
+        let mut needed = 0;
         for (k, &vr) in vrs.iter().enumerate() {
             let t = match self.lookup(f, vr, label, &[VarType::Float64]) {
                 Ok(t) => t,
                 Err(s) => return s,
             };
-            let name = self.display(&t);
             if t.var.causality != Causality::Output {
+                let name = self.display(&t);
                 return self.error(format!("{f}: {name} is not an output"));
             }
             let order = orders[k];
-            if order < 1 || order as i64 > i64::from(max) {
+            if order < 1 || i64::from(order) > i64::from(max) {
+                let name = self.display(&t);
                 return self.error(format!(
                     "{f}: derivative order {order} of {name} is not supported (maxOutputDerivativeOrder = {max})"
                 ));
             }
-            targets.push(t);
+            needed += t.count();
         }
-        let needed: usize = targets.iter().map(Target::count).sum();
         if let Err(s) = self.check_count(f, needed, values.len()) {
             return s;
         }
         let mut pos = 0;
-        for t in targets {
+        for &vr in vrs {
+            let t = match self.target(f, vr) {
+                Ok(t) => t,
+                Err(s) => return s,
+            };
             let n = t.count();
             let out = &mut values[pos..pos + n];
             let result = if let Some(i) = t.element {
