@@ -10,7 +10,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="NoopFmu"
-  instantiationToken="{c405bb2b-28ac-d019-21b3-945a1f0d1193}"
+  instantiationToken="{6520f003-06cd-dfbe-b5f3-1e003b9085a9}"
   description="No-op co-simulation FMU: headAcceleration is the input held over the last step; a step does nothing else but advance time"
   author="ViscoelasticSpine developers"
   version="0.1.0"
@@ -70,8 +70,6 @@
   <Annotations>
     <!-- As the spine: fmi2SetRealInputDerivatives (order 1) is accepted, so that fmpy makes the
          same calls per step to both FMUs. -->
-    <Annotation type="fmu-build">
-      <Fmi2CoSimulation canInterpolateInputs="true"/>
-    </Annotation>
+    <Annotation type="fmu-build">fmi2.canInterpolateInputs=true</Annotation>
   </Annotations>
 </fmiModelDescription>

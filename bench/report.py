@@ -1,0 +1,376 @@
+"""Writes the benchmark report (markdown and plots) from bench/run.py's results."""
+
+import math
+from pathlib import Path
+
+LENGTH = 0.762
+WAVE_SPEED = math.sqrt(1.197e6 / 1855.4)
+TARGETS = (1e-4, 1e-6)
+
+
+def _fmt_s(x):
+    if x is None:
+        return "-"
+    if x >= 1:
+        return f"{x:.3g} s"
+    if x >= 1e-3:
+        return f"{x * 1e3:.3g} ms"
+    if x >= 1e-6:
+        return f"{x * 1e6:.3g} us"
+    return f"{x * 1e9:.3g} ns"
+
+
+def _e(x):
+    return "-" if x is None else f"{x:.2e}"
+
+
+def _met(ok):
+    return "**met**" if ok else "**not met**"
+
+
+def core_ns_per_cell(results, cells, material="Maxwell"):
+    for r in results["rod"]:
+        if r["cells"] == cells and r["material"] == material:
+            return r["avx2"] if r["avx2"] is not None else r["portable"]
+    return None
+
+
+def first_reaching(rows, target):
+    for r in rows:
+        if r.get("max_error") is not None and r["max_error"] <= target:
+            return r
+    return None
+
+
+def headline(results):
+    """(target, measured, verdict) rows."""
+    out = []
+    oh = results["host"]["overhead_ns_per_step"]
+    core = oh["core"]
+    for v in ("2.0", "3.0"):
+        k = f"spine FMI {v}"
+        if k in oh:
+            r = oh[k] / core
+            out.append((f"compiled host loop (fmi crate), FMI {v}: spine per 1 ms step <= 1.5 x "
+                        "core for the same simulated time, N = 100",
+                        f"{oh[k]:.0f} ns vs {core:.0f} ns: {r:.2f} x", _met(r <= 1.5)))
+    fl = results["fmpy_loop"]
+    fs = results["fmpy_simulate"]
+    for v in ("2.0", "3.0"):
+        a, b = f"spine FMI {v}", f"no-op FMI {v}"
+        if a in fl and b in fl:
+            r1 = fl[a] / fl[b]
+            r2 = fs[a] / fs[b] if a in fs and b in fs else None
+            meas = f"own step loop {r1:.3f} x ({_fmt_s(fl[a])} vs {_fmt_s(fl[b])} per step)"
+            if r2 is not None:
+                meas += f"; simulate_fmu {r2:.3f} x"
+            out.append((f"fmpy, FMI {v}: spine vs no-op FMU per 1 ms step <= 1.1",
+                        meas, _met(r1 <= 1.1 and (r2 is None or r2 <= 1.1))))
+    ns100 = core_ns_per_cell(results, 100)
+    if ns100 is not None:
+        ours = ns100 * 101e-9
+        np100 = results["numpy_step"]["100"]
+        r = np100 / ours
+        out.append(("numpy method of characteristics, per internal step at N = 100: ours >= 100 x "
+                    "faster", f"{_fmt_s(np100)} vs {_fmt_s(ours)}: {r:.0f} x", _met(r >= 100)))
+    py = oh.get("PythonFMU numpy FMI 2.0")
+    if py is not None:
+        r = py / oh["spine FMI 2.0"]
+        rf = results["fmpy_loop"].get("PythonFMU numpy FMI 2.0")
+        extra = ""
+        if rf is not None:
+            extra = (f"; through fmpy {rf / fl['spine FMI 2.0']:.1f} x (fmpy's own per-step cost "
+                     "narrows it)")
+        out.append(("PythonFMU-wrapped numpy, compiled host loop, per 1 ms step: >= 100 x slower",
+                    f"{_fmt_s(py * 1e-9)} vs {_fmt_s(oh['spine FMI 2.0'] * 1e-9)}: {r:.0f} x"
+                    + extra, _met(r >= 100)))
+    ours_rows = results["host"]["accuracy"]
+    for method in ("BDF", "LSODA"):
+        mol = results.get(f"acc_mol_{method}")
+        if mol is None:
+            continue
+        for target in TARGETS:
+            o = first_reaching(ours_rows, target)
+            m = first_reaching(mol["rows"], target)
+            name = (f"method of lines + {method}: CPU to reach {target:.0e} of the plateau >= 100 x "
+                    "ours")
+            if o is None:
+                out.append((name, "ours did not reach it in the N range measured", "**not met**"))
+                continue
+            if m is not None:
+                r = m["cpu_seconds"] / o["cpu_seconds"]
+                out.append((name, f"{method} N = {m['cells']}: {_fmt_s(m['cpu_seconds'])}; ours "
+                            f"N = {o['cells']}: {_fmt_s(o['cpu_seconds'])}: {r:.0f} x",
+                            _met(r >= 100)))
+            else:
+                spent = sum(x["cpu_seconds"] for x in mol["rows"])
+                best = min((x for x in mol["rows"] if x.get("max_error") is not None),
+                           key=lambda x: x["max_error"], default=None)
+                bt = (f"; its best: {_e(best['max_error'])} at N = {best['cells']}"
+                      if best else "")
+                r = spent / o["cpu_seconds"]
+                out.append((name, f"not reached within the cap ({_fmt_s(spent)} CPU spent{bt}); "
+                            f"ours N = {o['cells']}: {_fmt_s(o['cpu_seconds'])}: > {r:.0f} x",
+                            _met(r >= 100) + " (lower bound)"))
+    return out
+
+
+def plots(results, out_dir):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir = Path(out_dir)
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    series = [("ours: spine FMU, compiled host loop", results["host"]["accuracy"], "o-", "C0"),
+              ("numpy method of characteristics", results["acc_numpy"], "s--", "C1")]
+    for method, color in (("BDF", "C2"), ("LSODA", "C3")):
+        mol = results.get(f"acc_mol_{method}")
+        if mol:
+            series.append((f"method of lines + scipy {method}", mol["rows"], "^-", color))
+    for label, rows, style, color in series:
+        rows = [r for r in rows if r.get("max_error") is not None]
+        if not rows:
+            continue
+        xs = [r["cpu_seconds"] for r in rows]
+        ys = [r["max_error"] for r in rows]
+        ax.loglog(xs, ys, style, color=color, label=label)
+        for r in rows:
+            ax.annotate(str(r["cells"]), (r["cpu_seconds"], r["max_error"]), fontsize=7,
+                        xytext=(3, 3), textcoords="offset points", color=color)
+    for t in TARGETS:
+        ax.axhline(t, color="grey", lw=0.8, ls=":")
+        ax.text(ax.get_xlim()[0], t, f" {t:.0e}", va="bottom", fontsize=8, color="grey")
+    ax.set_xlabel("CPU time of one 0.3 s run [s]")
+    ax.set_ylabel("max |head acceleration error| / plateau")
+    ax.set_title("Maxwell spine, 4.5 g ramp (rise 0.05 s): error against CPU time\n"
+                 "(labels: number of cells N)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out_dir / "bench_error_vs_cpu.png", dpi=110)
+    plt.close(fig)
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    for kernel, style in (("portable", "o-"), ("avx2", "s-")):
+        for material, color in (("Maxwell", "C0"), ("Elastic", "C1")):
+            rows = [r for r in results["rod"] if r["material"] == material and r[kernel]]
+            if rows:
+                a1.semilogx([r["cells"] for r in rows], [r[kernel] for r in rows], style,
+                            color=color, label=f"{material}, {kernel}")
+    a1.set_xlabel("cells N")
+    a1.set_ylabel("ns per cell update")
+    a1.set_title("Core throughput")
+    a1.grid(True, which="both", alpha=0.3)
+    a1.legend(fontsize=8)
+    rows = [r for r in results["rod"] if r["material"] == "Maxwell"]
+    cost = [cost_per_sim_second(r) for r in rows]
+    a2.loglog([r["cells"] for r in rows], cost, "o-", label="core, Maxwell")
+    rt = results["host"]["real_time"]
+    a2.loglog([r["cells"] for r in rt], [r["cpu_seconds"] / r["sim_seconds"] for r in rt], "s--",
+              label="spine FMU, 1 ms steps (fmi crate)")
+    a2.axhline(1.0, color="grey", lw=0.8, ls=":")
+    a2.set_xlabel("cells N")
+    a2.set_ylabel("CPU s per simulated s")
+    a2.set_title("Cost per simulated second (grows as N^2)")
+    a2.grid(True, which="both", alpha=0.3)
+    a2.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out_dir / "bench_throughput.png", dpi=110)
+    plt.close(fig)
+
+
+def cost_per_sim_second(row):
+    ns = row["avx2"] if row["avx2"] is not None else row["portable"]
+    n = row["cells"]
+    steps_per_second = n * WAVE_SPEED / LENGTH
+    return ns * 1e-9 * (n + 1) * steps_per_second
+
+
+def render(results, img_prefix=""):
+    m = results["machine"]
+    host = results["host"]
+    q = " (quick run: small sizes, few repetitions)" if results["quick"] else ""
+    L = []
+    L.append("# Benchmarks" + q)
+    L.append("")
+    L.append(f"Measured {m['date']} on {m['cpu']} ({m['cores']} cores, shared with other work: "
+             f"load average {results['machine_before']['load']} before, {m['load']} after), "
+             f"{m['os']}, Linux {m['kernel']}, {m['rustc']}, Python {m['python']}, numpy "
+             f"{m['numpy']}, scipy {m['scipy']}, fmpy {m['fmpy']}; commit {m['commit']}"
+             + (" with local changes" if m["dirty"] else "") + ".")
+    L.append("")
+    L.append("Every figure is a median over repetitions; each ratio comes from the same run, the "
+             "variants interleaved. Costs are CPU time of the measuring thread or process, which "
+             "other processes on a shared machine do not inflate much (absolute figures still "
+             "vary by some 10 % between runs here; ratios less).")
+    L.append("")
+    L.append("Produced by (`cargo xtask bench` runs the same):")
+    L.append("")
+    L.append("```")
+    L.extend(results["commands"])
+    L.append("```")
+    L.append("")
+    L.append("## Targets")
+    L.append("")
+    L.append("| target | measured | verdict |")
+    L.append("| --- | --- | --- |")
+    for t, meas, verdict in headline(results):
+        L.append(f"| {t} | {meas} | {verdict} |")
+    L.append("")
+    L.append("## Core throughput (`cargo bench --bench rod`)")
+    L.append("")
+    L.append("One cell update is one node advanced by one internal step `dt = dx/c`, with both "
+             "characteristic pairs, the compression and the peaks. The cost of a simulated second "
+             "is `ns x (N + 1) x N c / L`: it grows as N^2 since `dt` shrinks with `dx`.")
+    L.append("")
+    L.append("| N | material | portable ns/cell | AVX2 ns/cell | CPU per simulated s |")
+    L.append("| ---: | --- | ---: | ---: | ---: |")
+    for r in results["rod"]:
+        avx2 = "-" if r["avx2"] is None else f"{r['avx2']:.3f}"
+        L.append(f"| {r['cells']} | {r['material']} | {r['portable']:.3f} | {avx2} | "
+                 f"{_fmt_s(cost_per_sim_second(r))} |")
+    L.append("")
+    L.append(f"![throughput]({img_prefix}bench_throughput.png)")
+    L.append("")
+    L.append("## FMI overhead at N = 100, 1 ms communication step")
+    L.append("")
+    L.append("Compiled host loop (`cargo bench --bench fmi_host`: the `fmi` crate loads the "
+             "packaged FMUs; per step `fmi2SetReal` of the held ramp, `fmi2DoStep`, `fmi2GetReal` "
+             "of the head; FMI 3.0 the same through the crate's instance). The core row calls "
+             "`Rod::set_input`, `Rod::advance`, `Rod::outputs` directly for the same simulated "
+             "time. The no-op FMU (fmus/noop) is built through the same FMI layer with the same "
+             "input, output and capabilities; its step does nothing.")
+    L.append("")
+    L.append("| variant | CPU per step | x core |")
+    L.append("| --- | ---: | ---: |")
+    core = host["overhead_ns_per_step"]["core"]
+    for k, v in host["overhead_ns_per_step"].items():
+        L.append(f"| {k} | {_fmt_s(v * 1e-9)} | {v / core:.3f} |")
+    L.append("")
+    L.append("Through fmpy (Python): an own step loop on fmpy's `FMU2Slave`/`FMU3Slave` (set "
+             "input, `doStep`, get head), and `fmpy.simulate_fmu` on the unzipped FMU with an "
+             "input table of the ramp and one recorded output (fmpy sends input derivatives to "
+             "both FMI 2.0 FMUs, which declare them alike).")
+    L.append("")
+    L.append("| variant | own loop, per step | simulate_fmu, per step |")
+    L.append("| --- | ---: | ---: |")
+    for k, v in results["fmpy_loop"].items():
+        L.append(f"| {k} | {_fmt_s(v)} | {_fmt_s(results['fmpy_simulate'].get(k))} |")
+    L.append("")
+    L.append("## Peers")
+    L.append("")
+    c = results["checks"]
+    L.append("Same answer first (fractions of the plateau, N = 100, 300 steps of 1 ms with the "
+             "ramp held, unless noted):")
+    L.append("")
+    L.append(f"- numpy method of characteristics against the spine FMU (fmpy): "
+             f"{_e(c['numpy_vs_fmu_held'])}; with the exact ramp at t = j tau/25: "
+             f"{_e(c['numpy_vs_fmu_exact_ramp'])} (the same scheme, the same IEEE operations).")
+    if "pythonfmu_vs_fmu_held" in c:
+        L.append(f"- the PythonFMU-wrapped numpy against the spine FMU: "
+                 f"{_e(c['pythonfmu_vs_fmu_held'])}.")
+    L.append(f"- method of lines (BDF, N = 200, rtol 1e-8) against the spine FMU: max "
+             f"{_e(c['mol_bdf_vs_fmu_max'])}, rms {_e(c['mol_bdf_vs_fmu_rms'])}: a different "
+             f"discretisation, which agrees within its own error ({_e(c['mol_bdf_error_max'])} "
+             f"against the exact solution; the FMU's at N = 100: "
+             f"{_e(c['fmu_error_exact_ramp'])}).")
+    L.append("")
+    L.append("numpy method of characteristics, CPU per internal step (both pairs and the peaks, "
+             "vectorised over the nodes) against the core's (ns per cell update x (N + 1)):")
+    L.append("")
+    L.append("| N | numpy | ours | ratio |")
+    L.append("| ---: | ---: | ---: | ---: |")
+    for n, v in results["numpy_step"].items():
+        ns = core_ns_per_cell(results, int(n))
+        if ns is None:
+            L.append(f"| {n} | {_fmt_s(v)} | - | - |")
+        else:
+            ours = ns * (int(n) + 1) * 1e-9
+            L.append(f"| {n} | {_fmt_s(v)} | {_fmt_s(ours)} | {v / ours:.0f} |")
+    L.append("")
+    L.append("## Accuracy per cost")
+    L.append("")
+    L.append(f"Head acceleration on the paper's 4.5 g ramp (rise 0.05 s, paper constants) at "
+             f"t_j = j tau/25 <= 0.3 s ({results['reference_points']} points, tau = L/c; grid "
+             "times of every N divisible by 25) against the exact solution "
+             "(`examples/exact_reference`, the reflection expansion of `tests/common/exact.rs`). "
+             "The FMU gets the ramp exactly (FMI 2.0 input derivatives, its corner on a "
+             "communication point); its CPU counts from instantiation to the last step (not "
+             "unpacking the archive). The method of lines restarts at the ramp's corner and gets "
+             "the exact constant Jacobian (sparse for BDF, dense for LSODA), rtol 1e-10, per-"
+             f"component atol scaled likewise; each solver's sweep stops at {results['cap']:.0f} s "
+             "CPU.")
+    L.append("")
+    L.append(f"![error vs CPU]({img_prefix}bench_error_vs_cpu.png)")
+    L.append("")
+    L.append("| solver | N | max error | rms error | CPU per run |")
+    L.append("| --- | ---: | ---: | ---: | ---: |")
+    for r in host["accuracy"]:
+        L.append(f"| ours (FMU, fmi crate) | {r['cells']} | {_e(r['max_error'])} | "
+                 f"{_e(r['rms_error'])} | {_fmt_s(r['cpu_seconds'])} |")
+    for r in results["acc_numpy"]:
+        L.append(f"| numpy MOC | {r['cells']} | {_e(r['max_error'])} | {_e(r['rms_error'])} | "
+                 f"{_fmt_s(r['cpu_seconds'])} |")
+    for method in ("BDF", "LSODA"):
+        mol = results.get(f"acc_mol_{method}")
+        if not mol:
+            continue
+        for r in mol["rows"]:
+            if r.get("timed_out"):
+                L.append(f"| MOL + {method} | {r['cells']} | stopped by the cap | - | > "
+                         f"{_fmt_s(r['cpu_seconds'])} |")
+            else:
+                L.append(f"| MOL + {method} | {r['cells']} | {_e(r['max_error'])} | "
+                         f"{_e(r['rms_error'])} | {_fmt_s(r['cpu_seconds'])} |")
+    L.append("")
+    L.append("Why the method of lines stalls: the ramp's corners travel along the rod as kinks "
+             "(attenuated by the dashpot, not smoothed). The characteristics carry them exactly; a "
+             "semi-discrete central scheme disperses them, and its largest error, next to each "
+             "front, falls only like N^(-2/3) instead of N^(-2). The rms error falls faster.")
+    L.append("")
+    L.append("Our outputs between grid times are interpolated linearly in time; next to an input "
+             "corner that interpolation is first order in `dt`, so a host that samples at times "
+             "off the grid sees larger errors right behind the fronts than the grid-time figures "
+             "above.")
+    L.append("")
+    L.append("## Real time (spine FMU, FMI 2.0, compiled host loop, 1 ms steps)")
+    L.append("")
+    L.append("| N | simulated | CPU | real-time factor |")
+    L.append("| ---: | ---: | ---: | ---: |")
+    for r in host["real_time"]:
+        L.append(f"| {r['cells']} | {r['sim_seconds']:.3g} s | {_fmt_s(r['cpu_seconds'])} | "
+                 f"{r['sim_seconds'] / r['cpu_seconds']:.3g} |")
+    L.append("")
+    L.append("## Scale (Dask sweep, `examples/sweep.py`)")
+    L.append("")
+    s = results.get("sweep")
+    if not s:
+        L.append("Not run.")
+    elif "error" in s:
+        L.append(f"Failed: {s['error']}")
+    else:
+        rps = s.get("runs_per_second", {})
+        L.append(f"{s.get('points')} full FMU runs (FMI {s.get('fmi')}, N = {s.get('cells')}) "
+                 f"on a local dask.distributed cluster of single-threaded worker processes:")
+        L.append("")
+        L.append("| workers | runs per second |")
+        L.append("| ---: | ---: |")
+        for k, v in rps.items():
+            L.append(f"| {k} | {v:.0f} |")
+        if s.get("speedup_1_to_2"):
+            L.append("")
+            L.append(f"Speed-up from 1 to 2 workers: {s['speedup_1_to_2']:.2f} (2 cores shared "
+                     f"with other work; load average {s.get('load_average')}).")
+    L.append("")
+    L.append(f"Whole benchmark run: {results['wall_seconds'] / 60:.1f} min wall time.")
+    L.append("")
+    return "\n".join(L)
+
+
+def write(results, out_dir, img_prefix=""):
+    out_dir = Path(out_dir)
+    plots(results, out_dir)
+    text = render(results, img_prefix)
+    (out_dir / "report.md").write_text(text)
+    return text

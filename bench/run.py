@@ -1,0 +1,213 @@
+"""Runs every benchmark of the ViscoelasticSpine FMU side by side and writes
+target/bench/report.md (with target/bench/bench_*.png and results.json).
+
+    .venv/bin/python bench/run.py [--quick] [--cap SECONDS] [--docs] [--skip-cargo]
+
+Needs the packaged spine FMUs (`cargo xtask fmu`; run.py calls it when they are missing). It
+builds and packages the no-op FMU (fmus/noop) and the PythonFMU peer itself, generates the exact
+reference (examples/exact_reference), runs `cargo bench --bench rod` (core throughput) and
+`cargo bench --bench fmi_host` (compiled host loop: FMI overhead, real-time factor, accuracy per
+cost of the FMU), then the Python peers: the numpy method of characteristics, the same wrapped
+with PythonFMU, the method of lines with scipy's BDF and LSODA (each sweep capped at --cap CPU
+seconds), fmpy's view of the spine against the no-op FMU, and the Dask sweep
+(examples/sweep.py) on 1 and 2 workers. Every peer is checked for the same answer as the FMU
+before it is timed. --docs also writes docs/benchmarks.md and docs/img/bench_*.png.
+"""
+
+import argparse
+import json
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import time
+from datetime import datetime, timezone
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+import fmus  # noqa: E402
+import measure  # noqa: E402
+import report  # noqa: E402
+
+ROOT = fmus.ROOT
+OUT = fmus.TARGET / "bench"
+
+
+def log(msg):
+    print(f"[bench {time.strftime('%H:%M:%S')}] {msg}", flush=True)
+
+
+def cargo(args, env=None, capture=False):
+    cmd = ["cargo", *args]
+    log("$ " + " ".join(cmd))
+    r = subprocess.run(cmd, cwd=ROOT, env=env, check=True, text=True,
+                       stdout=subprocess.PIPE if capture else None)
+    return r.stdout
+
+
+def parse_rod(text):
+    """Rows of `cargo bench --bench rod`: N, material, portable and AVX2 ns per cell update."""
+    rows = []
+    for line in text.splitlines():
+        m = re.match(r"\s*(\d+)\s+(Elastic|Maxwell)\s+([\d.]+)\s+([\d.]+|n/a)\s*$", line)
+        if m:
+            rows.append(dict(cells=int(m[1]), material=m[2], portable=float(m[3]),
+                             avx2=None if m[4] == "n/a" else float(m[4])))
+    if not rows:
+        raise RuntimeError("no table in the output of cargo bench --bench rod:\n" + text)
+    return rows
+
+
+def machine():
+    def first(cmd):
+        try:
+            return subprocess.run(cmd, capture_output=True, text=True).stdout.strip()
+        except OSError:
+            return "?"
+    model = "?"
+    for line in Path("/proc/cpuinfo").read_text().splitlines():
+        if line.startswith("model name"):
+            model = line.split(":", 1)[1].strip()
+            break
+    import fmpy
+    import numpy
+    import scipy
+    return dict(
+        date=datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        cpu=model, cores=os.cpu_count(), kernel=platform.release(),
+        os=first(["sh", "-c", ". /etc/os-release && echo $PRETTY_NAME"]),
+        load=" / ".join(f"{x:.2f}" for x in os.getloadavg()),
+        rustc=first(["rustc", "--version"]), python=platform.python_version(),
+        numpy=numpy.__version__, scipy=scipy.__version__, fmpy=fmpy.__version__,
+        commit=first(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"]),
+        dirty=bool(first(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"])),
+    )
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="small sizes, few repetitions")
+    ap.add_argument("--cap", type=float, default=None,
+                    help="CPU seconds per method-of-lines sweep (default 240, quick 15)")
+    ap.add_argument("--docs", action="store_true", help="also write docs/benchmarks.md")
+    ap.add_argument("--skip-cargo", action="store_true",
+                    help="reuse target/bench/{rod.txt,fmi_host.json,exact_ramp.csv}")
+    ap.add_argument("--skip-sweep", action="store_true", help="no Dask sweep")
+    args = ap.parse_args(argv)
+    quick = args.quick
+    cap = args.cap if args.cap is not None else (15.0 if quick else 240.0)
+    OUT.mkdir(parents=True, exist_ok=True)
+    started = time.time()
+    results = dict(quick=quick, cap=cap, machine_before=machine())
+    commands = [f"{Path(sys.executable).name} bench/run.py " + " ".join(argv or sys.argv[1:])]
+
+    # FMUs.
+    try:
+        spine = {v: fmus.spine(v) for v in ("2.0", "3.0")}
+    except FileNotFoundError:
+        cargo(["xtask", "fmu"])
+        spine = {v: fmus.spine(v) for v in ("2.0", "3.0")}
+    noop = fmus.noop(sys.executable)
+    numpy_fmu = fmus.pythonfmu_spine()
+    log(f"FMUs: {spine} {noop} {numpy_fmu}")
+    ref_csv = OUT / "exact_ramp.csv"
+    rod_txt = OUT / "rod.txt"
+    host_json = OUT / "fmi_host.json"
+    quick_flag = ["--", "--quick"] if quick else []
+    if not args.skip_cargo:
+        ref = cargo(["run", "--quiet", "--release", "--example", "exact_reference"], capture=True)
+        ref_csv.write_text(ref)
+        rod_txt.write_text(cargo(["bench", "--bench", "rod", *quick_flag], capture=True))
+        env = dict(os.environ,
+                   BENCH_SPINE_FMU2=str(spine["2.0"]), BENCH_SPINE_FMU3=str(spine["3.0"]),
+                   BENCH_NOOP_FMU2=str(noop["2.0"]), BENCH_NOOP_FMU3=str(noop["3.0"]),
+                   BENCH_NUMPY_FMU2=str(numpy_fmu), BENCH_LIBPYTHON=str(fmus.libpython()),
+                   PYTHONPATH=os.pathsep.join(p for p in sys.path if "site-packages" in p))
+        host_args = ["--json", str(host_json)] + (["--quick"] if quick else [])
+        cargo(["bench", "--bench", "fmi_host", "--", *host_args], env=env)
+    commands += ["cargo run --release --example exact_reference > target/bench/exact_ramp.csv",
+                 "cargo bench --bench rod" + (" -- --quick" if quick else ""),
+                 "cargo bench --bench fmi_host -- " + " ".join(
+                     ["--json", "target/bench/fmi_host.json"] + (["--quick"] if quick else []))]
+    results["rod"] = parse_rod(rod_txt.read_text())
+    results["host"] = json.loads(host_json.read_text())
+    times, exact = measure.load_reference(ref_csv)
+    results["reference_points"] = len(times)
+
+    # Same answer first.
+    unz = OUT / "unzipped"
+    if unz.exists():
+        shutil.rmtree(unz)
+    dirs = {
+        "spine FMI 2.0": measure.extract(spine["2.0"], unz),
+        "no-op FMI 2.0": measure.extract(noop["2.0"], unz),
+        "spine FMI 3.0": measure.extract(spine["3.0"], unz),
+        "no-op FMI 3.0": measure.extract(noop["3.0"], unz),
+        "PythonFMU numpy FMI 2.0": measure.extract(numpy_fmu, unz),
+    }
+    log("checking that every peer gives the FMU's answer")
+    results["checks"] = measure.check_same_answers(dirs["spine FMI 2.0"],
+                                                   dirs["PythonFMU numpy FMI 2.0"], times, exact)
+    log(f"checks: {results['checks']}")
+
+    # Costs.
+    log("numpy method of characteristics: CPU per internal step")
+    results["numpy_step"] = {str(n): measure.numpy_step_cost(n, steps=300 if quick else 2000,
+                                                             reps=3 if quick else 7)
+                             for n in (10, 100, 1000)}
+    log("fmpy: per-step cost of the spine, the no-op FMU and the PythonFMU peer")
+    results["fmpy_loop"] = measure.fmpy_overhead(dirs, steps=300 if quick else 3000,
+                                                 reps=3 if quick else 11,
+                                                 numpy_steps=30 if quick else 300)
+    results["fmpy_simulate"] = measure.fmpy_simulate_overhead(
+        {k: dirs[k] for k in ("spine FMI 2.0", "no-op FMI 2.0", "spine FMI 3.0",
+                              "no-op FMI 3.0")},
+        stop_time=0.3 if quick else 3.0, reps=3 if quick else 7)
+    ns = [25, 50, 100] if quick else [25, 50, 100, 200, 400, 800, 1600, 3200]
+    log("numpy: accuracy per cost")
+    results["acc_numpy"] = measure.accuracy_numpy(times, exact, ns, reps=1 if quick else 3,
+                                                  cap=cap)
+    mol_ns = [25 * 2 ** k for k in range(16)]
+    for method in ("BDF", "LSODA"):
+        log(f"method of lines, {method}: accuracy per cost (cap {cap:.0f} s CPU)")
+        rows, capped = measure.accuracy_mol(times, exact, mol_ns, method, cap=cap)
+        results[f"acc_mol_{method}"] = dict(rows=rows, capped=capped)
+        log(f"  {rows[-1]}")
+
+    if not args.skip_sweep:
+        log("Dask sweep on 1 and 2 workers (examples/sweep.py)")
+        sweep_args = [sys.executable, str(ROOT / "examples" / "sweep.py"), "--no-progress"]
+        if quick:
+            sweep_args.append("--quick")
+        commands.append(" ".join(["python", "examples/sweep.py", *sweep_args[2:]]))
+        try:
+            subprocess.run(sweep_args, cwd=ROOT, check=True, env=dict(
+                os.environ, VISCOELASTIC_SPINE_FMU2=str(spine["2.0"]),
+                VISCOELASTIC_SPINE_FMU3=str(spine["3.0"])))
+            sj = fmus.TARGET / "examples" / "sweep" / "sweep.json"
+            results["sweep"] = json.loads(sj.read_text())
+        except (subprocess.CalledProcessError, FileNotFoundError, json.JSONDecodeError) as e:
+            results["sweep"] = dict(error=str(e))
+
+    results["machine"] = machine()
+    results["wall_seconds"] = time.time() - started
+    results["commands"] = commands
+    (OUT / "results.json").write_text(json.dumps(results, indent=1, default=str))
+    text = report.write(results, OUT, img_prefix="")
+    log(f"wrote {OUT / 'report.md'}")
+    if args.docs:
+        docs = ROOT / "docs"
+        (docs / "img").mkdir(parents=True, exist_ok=True)
+        for png in OUT.glob("bench_*.png"):
+            shutil.copy(png, docs / "img" / png.name)
+        (docs / "benchmarks.md").write_text(report.render(results, img_prefix="img/"))
+        log(f"wrote {docs / 'benchmarks.md'} and docs/img/bench_*.png")
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
