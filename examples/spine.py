@@ -431,9 +431,14 @@ def worker_spine(fmu_bytes: bytes, version: str) -> Spine:
 
 
 def run_batch(fmu_bytes: bytes, version: str, points, stop=0.3, dt=1e-3, cells=100):
-    """Runs each point (youngsModulus, viscosity, rise, plateau); returns their peak rows."""
+    """Runs each point (youngsModulus, viscosity, rise, plateau); returns their peak rows and the
+    CPU seconds the worker process spent on them."""
+    import time
+
     spine = worker_spine(fmu_bytes, version)
-    return [
+    begin = time.process_time()
+    rows = [
         tuple(ramp_peaks(spine, e, eta, rise, plateau, stop, dt, cells).values())
         for e, eta, rise, plateau in points
     ]
+    return rows, time.process_time() - begin

@@ -59,7 +59,8 @@ def monte_carlo_points(n: int, seed: int):
 
 
 def run_on(client, workers, fmu, version, points, chunk, progress, label, cells=100):
-    """Runs `points` in chunks on `workers`; returns (rows in point order, seconds)."""
+    """Runs `points` in chunks on `workers`; returns (rows in point order, wall seconds, worker
+    CPU seconds)."""
     from tqdm import tqdm
 
     chunks = [points[i : i + chunk] for i in range(0, len(points), chunk)]
@@ -71,15 +72,17 @@ def run_on(client, workers, fmu, version, points, chunk, progress, label, cells=
     ]
     index = {f.key: k for k, f in enumerate(futures)}
     results = [None] * len(chunks)
+    cpu = 0.0
     from distributed import as_completed
 
     with tqdm(total=len(points), desc=label, unit="run", disable=not progress, leave=False) as bar:
         for future in as_completed(futures):
-            rows = future.result()
+            rows, seconds = future.result()
             results[index[future.key]] = rows
+            cpu += seconds
             bar.update(len(rows))
     seconds = time.perf_counter() - begin
-    return [row for rows in results for row in rows], seconds
+    return [row for rows in results for row in rows], seconds, cpu
 
 
 def maps(points, rows, out, plt, monte_carlo):
@@ -181,7 +184,7 @@ def main(argv=None):
         client = Client(args.scheduler)
     else:
         cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR)
+                               dashboard_address=":0", silence_logs=logging.ERROR)
         client = Client(cluster)
     try:
         client.wait_for_workers(1)
@@ -195,12 +198,12 @@ def main(argv=None):
                                      cells=args.cells, workers=[w], pure=False) for w in workers])
         progress = not args.no_progress
         load_before = os.getloadavg()
-        timings = {}
-        rows1, timings[1] = run_on(client, workers[:1], fmu_future, args.fmi, points, args.chunk,
+        timings, cpu = {}, {}
+        rows1, timings[1], cpu[1] = run_on(client, workers[:1], fmu_future, args.fmi, points, args.chunk,
                                    progress, "1 worker", args.cells)
         rows = rows1
         if len(workers) >= 2:
-            rows2, timings[2] = run_on(client, workers[:2], fmu_future, args.fmi, points,
+            rows2, timings[2], cpu[2] = run_on(client, workers[:2], fmu_future, args.fmi, points,
                                        args.chunk, progress, "2 workers", args.cells)
             if rows2 != rows1:
                 raise SystemExit("the 2-worker sweep differs from the 1-worker sweep")
@@ -214,8 +217,11 @@ def main(argv=None):
     print(f"  load average before/after: {load_before[0]:.2f} / {load[0]:.2f} on {os.cpu_count()} "
           "cores (other work on the machine lowers the speed-up)")
     for k, secs in timings.items():
+        # Worker CPU over (wall x workers): below 1 when the workers waited for a core (other
+        # work on the machine) or for the scheduler.
         print(f"  {k} worker{'s' if k > 1 else ''}: {len(points)} runs in {secs:.2f} s, "
-              f"{len(points) / secs:.0f} runs/s")
+              f"{len(points) / secs:.0f} runs/s; worker CPU {1e3 * cpu[k] / len(points):.2f} ms "
+              f"per run, {cpu[k] / (secs * k):.0%} of {k} core{'s' if k > 1 else ''}")
     speedup = timings[1] / timings[2] if 2 in timings else None
     if speedup:
         print(f"  speed-up from 1 to 2 workers: {speedup:.2f} (this machine has 2 shared cores)")
@@ -231,6 +237,7 @@ def main(argv=None):
     summary = dict(points=len(points), fmi=args.fmi, workers=len(workers),
                    seconds={str(k): v for k, v in timings.items()},
                    runs_per_second={str(k): len(points) / v for k, v in timings.items()},
+                   worker_cpu_seconds={str(k): v for k, v in cpu.items()},
                    speedup_1_to_2=speedup, dlf_max=float(dlf.max()), dlf_min=float(dlf.min()),
                    mode="monte-carlo" if args.monte_carlo else "grid", seed=args.seed,
                    cells=args.cells, load_average=[load_before[0], load[0]],

@@ -1,0 +1,176 @@
+"""The ejection example, end to end: one command.
+
+    .venv/bin/python examples/ejection/run.py [--stop 0.5] [--step 1e-4] [--docs]
+
+1. builds and packages the EjectionSeat and ViscoelasticSpine FMUs (FMI 2.0 and 3.0) under
+   target/examples/ejection/fmu/ (or takes them from --fmu-dir, e.g. target/fmu from xtask);
+2. runs the coupled system (Seat.hipAcceleration -> Spine.baseAcceleration, Spine.hipForce ->
+   Seat.hipForce) with the same communication step
+   - by the Jacobi master on fmpy (examples/ejection/master.py), FMI 2.0 and FMI 3.0,
+   - from the SSP package by fmpy.ssp (Ejection.ssp) and by OSP libcosim (Ejection/);
+3. compares every recorded signal of every host with the fmpy master's FMI 2.0 run, relative to
+   the signal's peak, and fails (exit 1) if any differs by more than 1e-6;
+4. sweeps the catapult thrust (the seat pulse) through the master;
+5. writes CSV results, summary.json and the pictures under target/examples/ejection/ (and, with
+   --docs, the pictures into docs/img/ejection_*.png).
+"""
+
+import argparse
+import csv
+import json
+import shutil
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+import fmus  # noqa: E402
+import master  # noqa: E402
+import plots  # noqa: E402
+import ssp  # noqa: E402
+
+G = 9.80665
+TOLERANCE = 1e-6
+#: The spine's length (its default), for the stress picture.
+SPINE_LENGTH = 0.762
+REFERENCE = "fmpy master (FMI 2.0)"
+
+
+def write_csv(result, path):
+    names = list(result)
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(names)
+        for row in zip(*(result[n] for n in names)):
+            w.writerow([repr(float(v)) for v in row])
+
+
+def compare(runs, reference=REFERENCE):
+    """{host: {signal: max |host - reference| / peak |reference|}}."""
+    ref = runs[reference]
+    out = {}
+    for host, r in runs.items():
+        if host == reference:
+            continue
+        if len(r["time"]) != len(ref["time"]) or np.max(np.abs(r["time"] - ref["time"])) > 1e-9:
+            raise RuntimeError(f"{host} has other time points than {reference}")
+        out[host] = {}
+        for sig in ref:
+            if sig == "time":
+                continue
+            peak = np.max(np.abs(ref[sig]))
+            diff = np.max(np.abs(r[sig] - ref[sig]))
+            out[host][sig] = float(diff / peak) if peak > 0 else float(diff)
+    return out
+
+
+def figures(r):
+    """The headline numbers of one run."""
+    return {
+        "exit_velocity": float(r["Seat.exitVelocity"][-1]),
+        "peak_seat_g": float(r["Seat.seatAcceleration"].max() / G),
+        "peak_hip_g": float(r["Seat.hipAcceleration"].max() / G),
+        "peak_head_g": float(r["Spine.headAcceleration"].max() / G),
+        "peak_hip_force": float(r["Spine.hipForce"].max()),
+        "dri": float(r["Spine.dynamicResponseIndex"][-1]),
+        "peak_compressive_stress": float(r["Spine.peakCompressiveStress"][-1]),
+    }
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--stop", type=float, default=0.5, help="stop time [s]")
+    ap.add_argument("--step", type=float, default=1e-4, help="communication step [s]")
+    ap.add_argument("--fmu-dir", type=Path, default=None,
+                    help="take <dir>/<2.0|3.0>/<id>.fmu instead of packaging them here")
+    ap.add_argument("--docs", action="store_true", help="also write docs/img/ejection_*.png")
+    ap.add_argument("--no-sweep", action="store_true", help="skip the catapult-thrust sweep")
+    args = ap.parse_args(argv)
+
+    out = fmus.output_dir()
+    out.mkdir(parents=True, exist_ok=True)
+    if args.fmu_dir:
+        paths = {m: {v: args.fmu_dir / v / f"{m}.fmu" for v in ("2.0", "3.0")}
+                 for m in fmus.PACKAGES.values()}
+    else:
+        paths = fmus.package_all(out / "fmu")
+    seat, spine = paths["EjectionSeat"], paths["ViscoelasticSpine"]
+    fmi2 = {"Seat": seat["2.0"], "Spine": spine["2.0"]}
+    archive, directory = ssp.build(fmi2, out / "ssp", args.stop, args.step)
+    print(f"SSP: {archive} and {directory}")
+
+    runs, seconds = {}, {}
+    hosts = [
+        (REFERENCE, lambda: master.simulate(seat["2.0"], spine["2.0"], args.stop, args.step)),
+        ("fmpy master (FMI 3.0)",
+         lambda: master.simulate(seat["3.0"], spine["3.0"], args.stop, args.step)),
+        ("fmpy.ssp", lambda: ssp.run_fmpy_ssp(archive, args.stop, args.step)),
+        ("libcosim", lambda: ssp.run_libcosim(directory, args.stop, args.step)),
+    ]
+    for host, run in hosts:
+        t0 = time.perf_counter()
+        runs[host] = run()
+        seconds[host] = time.perf_counter() - t0
+        print(f"{host}: {len(runs[host]['time'])} points in {seconds[host]:.2f} s")
+        slug = host.replace(" ", "_").replace("(", "").replace(")", "").replace(".", "")
+        write_csv(runs[host], out / f"results_{slug}.csv")
+
+    diffs = compare(runs)
+    worst = {h: max(d.values()) for h, d in diffs.items()}
+    key = ["Seat.hipAcceleration", "Spine.headAcceleration", "Seat.seatAcceleration",
+           "Spine.hipForce", "Spine.dynamicResponseIndex"]
+    print(f"\nlargest difference from {REFERENCE}, relative to each signal's peak:")
+    print(f"{'host':24s}" + "".join(f"{k.split('.')[1][:18]:>20s}" for k in key) + f"{'any signal':>14s}")
+    for h, d in diffs.items():
+        print(f"{h:24s}" + "".join(f"{d[k]:20.1e}" for k in key) + f"{worst[h]:14.1e}")
+
+    ref = runs[REFERENCE]
+    summary = {"stop_time": args.stop, "communication_step": args.step,
+               "default": figures(ref), "agreement": diffs, "worst_agreement": worst,
+               "wall_seconds": seconds}
+    print("\ndefault ejection: " + ", ".join(f"{k} {v:.4g}" for k, v in summary["default"].items()))
+
+    sweep = []
+    if not args.no_sweep:
+        for thrust in [16e3, 18e3, 20e3, 22e3, 24e3, 26.3e3, 28e3, 30e3, 32e3]:
+            r = master.simulate(seat["2.0"], spine["2.0"], args.stop, args.step,
+                                parameters={"Seat.catapultThrust": thrust})
+            sweep.append({"catapult_thrust": thrust, **figures(r)})
+            s = sweep[-1]
+            print(f"catapult thrust {thrust / 1e3:5.1f} kN: pulse {s['peak_seat_g']:5.2f} g, "
+                  f"exit {s['exit_velocity']:5.2f} m/s, DRI {s['dri']:5.2f}, "
+                  f"peak stress {s['peak_compressive_stress'] / 1e3:7.1f} kPa")
+        summary["sweep"] = sweep
+
+    pictures = {
+        "ejection_accelerations.png": lambda p: plots.accelerations(ref, p),
+        "ejection_stress.png": lambda p: plots.stress(ref, SPINE_LENGTH, p),
+        "ejection_agreement.png": lambda p: plots.agreement(
+            runs, REFERENCE, ["Seat.hipAcceleration", "Spine.headAcceleration"], p),
+    }
+    if sweep:
+        pictures["ejection_dri_sweep.png"] = lambda p: plots.dri_sweep(sweep, figures(ref), p)
+    for name, draw in pictures.items():
+        draw(out / name)
+        if args.docs:
+            docs = HERE.parents[1] / "docs" / "img"
+            docs.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(out / name, docs / name)
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    print(f"\nwrote {out}/summary.json, results_*.csv and " + ", ".join(pictures))
+
+    bad = {h: w for h, w in worst.items() if not w <= TOLERANCE}
+    if bad:
+        print(f"FAIL: hosts differ by more than {TOLERANCE} of a signal's peak: {bad}")
+        return 1
+    print(f"OK: every host agrees with {REFERENCE} to {max(worst.values()):.1e} of each "
+          f"signal's peak (required {TOLERANCE})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
