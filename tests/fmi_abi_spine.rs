@@ -632,17 +632,12 @@ fn fmi2_step_failed_then_restore_goes_on() {
     // An enormous input overflows the solution: the step is discarded, the state kept.
     assert_eq!(s.set(BASE, 1e308), OK);
     let before = s.get(HEAD_ACC);
-    let r = s.step(1e-2);
-    if r == DISCARD {
-        assert_eq!(s.get(HEAD_ACC), before);
-        assert_eq!(s.step(1e-3), ERROR, "no step in StepFailed");
-        assert_eq!(s.set_state(saved), OK);
-        assert_eq!(s.set(BASE, G), OK);
-        assert_eq!(s.step(1e-3), OK);
-    } else {
-        // The core may absorb it; then at least the step must not have produced non-finite output.
-        assert!(s.get(HEAD_ACC).is_finite());
-    }
+    assert_eq!(s.step(1e-2), DISCARD);
+    assert_eq!(s.get(HEAD_ACC), before);
+    assert_eq!(s.step(1e-3), ERROR, "no step in StepFailed");
+    assert_eq!(s.set_state(saved), OK);
+    assert_eq!(s.set(BASE, G), OK);
+    assert_eq!(s.step(1e-3), OK);
     s.free_state(saved);
 }
 
