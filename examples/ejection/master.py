@@ -65,7 +65,7 @@ class Unit:
             instanceName=name,
         )
         if self.version.startswith("3"):
-            self.fmu = FMU3Slave(instantiationToken=self.md.guid, **kwargs)
+            self.fmu = FMU3Slave(guid=self.md.guid, **kwargs)
             self.fmu.instantiate()
             self.fmu.enterInitializationMode(startTime=start_time)
         else:

@@ -67,26 +67,28 @@ def dri_sweep(sweep, default, path):
     dri = np.array([s["dri"] for s in sweep])
     peak_stress = np.array([-s["peak_compressive_stress"] for s in sweep]) * 1e-3
     exit_v = np.array([s["exit_velocity"] for s in sweep])
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
     ax.plot(pulse, dri, "o-", color="C0", label="DRI (spine FMU)")
     ax.axhline(DRI_LIMIT, color="C0", ls="--", lw=1)
     ax.text(pulse[0], DRI_LIMIT, " DRI 18: about 5 % risk of spinal injury", va="bottom",
             fontsize=8, color="C0")
     ax.plot([default["peak_seat_g"]], [default["dri"]], "*", ms=14, color="C3",
-            label="default ejection")
+            label="default ejection (with rocket)")
     for p, d, v in zip(pulse, dri, exit_v):
-        ax.annotate(f"{v:.1f} m/s", (p, d), textcoords="offset points", xytext=(4, -12),
+        ax.annotate(f"{v:.1f} m/s", (p, d), textcoords="offset points", xytext=(5, -12),
                     fontsize=7, color="gray")
-    ax.set_xlabel("seat pulse: peak seat acceleration [g] (catapult thrust varied)")
-    ax.set_ylabel("Dynamic Response Index", color="C0")
+    ax.set_ylabel("Dynamic Response Index")
     ax.grid(alpha=0.3)
-    ax2 = ax.twinx()
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title("DRI and peak spinal stress against the catapult pulse\n"
+                 "(catapult thrust varied, rocket off; exit velocity labelled)", fontsize=10)
     ax2.plot(pulse, peak_stress, "s-", color="C1", label="rod's peak compressive stress")
-    ax2.set_ylabel("rod's peak compressive stress [kPa]", color="C1")
-    h1, l1 = ax.get_legend_handles_labels()
-    h2, l2 = ax2.get_legend_handles_labels()
-    ax.legend(h1 + h2, l1 + l2, loc="upper left", fontsize=8)
-    ax.set_title("DRI and peak spinal stress against the seat pulse (exit velocity labelled)")
+    ax2.plot([default["peak_seat_g"]], [-default["peak_compressive_stress"] * 1e-3], "*",
+             ms=14, color="C3")
+    ax2.set_ylabel("peak compressive stress [kPa]")
+    ax2.set_xlabel("catapult pulse: peak seat acceleration in the stroke [g]")
+    ax2.grid(alpha=0.3)
+    ax2.legend(loc="upper left", fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -97,8 +99,12 @@ def agreement(runs, reference, signals, path):
     fig, ax = plt.subplots(figsize=(8, 4.5))
     ref = runs[reference]
     t = ref["time"] * 1e3
+    identical = []
     for host, r in runs.items():
         if host == reference:
+            continue
+        if all(np.array_equal(r[k], ref[k]) for k in ref if k != "time"):
+            identical.append(host)
             continue
         for sig, style in zip(signals, ["-", "--", ":", "-."]):
             peak = np.abs(ref[sig]).max()
@@ -106,12 +112,16 @@ def agreement(runs, reference, signals, path):
             ax.semilogy(t, np.maximum(err, 1e-17), style, lw=0.8, label=f"{host}: {sig}")
     ax.axhline(1e-6, color="k", lw=1, ls="--")
     ax.text(t[0], 1e-6, " 1e-6 of the peak (required)", va="bottom", fontsize=8)
+    if identical:
+        ax.text(0.02, 0.04, "bit-identical to the reference in every signal: " + ", ".join(identical),
+                transform=ax.transAxes, fontsize=8)
     ax.set_ylim(1e-17, 1e-4)
     ax.set_xlabel("time [ms]")
-    ax.set_ylabel(f"|host - {reference}| / peak  (0 drawn at 1e-17)")
-    ax.set_title("Agreement of the hosts (same FMI 2.0 FMUs, same communication step)")
+    ax.set_ylabel(f"|host - reference| / peak")
+    ax.set_title(f"Agreement of the hosts with the {reference}\n"
+                 "(same FMI 2.0 FMUs, same communication step)", fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=2, loc="upper right")
+    ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

@@ -10,7 +10,9 @@
    - from the SSP package by fmpy.ssp (Ejection.ssp) and by OSP libcosim (Ejection/);
 3. compares every recorded signal of every host with the fmpy master's FMI 2.0 run, relative to
    the signal's peak, and fails (exit 1) if any differs by more than 1e-6;
-4. sweeps the catapult thrust (the seat pulse) through the master;
+4. sweeps the catapult thrust (the seat pulse) through the master, with the rocket off so that
+   the DRI and the peak stress are the catapult's (in the default ejection the rocket changes
+   neither);
 5. writes CSV results, summary.json and the pictures under target/examples/ejection/ (and, with
    --docs, the pictures into docs/img/ejection_*.png).
 """
@@ -70,9 +72,12 @@ def compare(runs, reference=REFERENCE):
 
 def figures(r):
     """The headline numbers of one run."""
+    catapult = r["Seat.phase"] == 1
     return {
         "exit_velocity": float(r["Seat.exitVelocity"][-1]),
-        "peak_seat_g": float(r["Seat.seatAcceleration"].max() / G),
+        # The catapult's pulse: the largest seat acceleration within the stroke.
+        "peak_seat_g": float(r["Seat.seatAcceleration"][catapult].max() / G),
+        "peak_seat_g_any_phase": float(r["Seat.seatAcceleration"].max() / G),
         "peak_hip_g": float(r["Seat.hipAcceleration"].max() / G),
         "peak_head_g": float(r["Spine.headAcceleration"].max() / G),
         "peak_hip_force": float(r["Spine.hipForce"].max()),
@@ -138,7 +143,8 @@ def main(argv=None):
     if not args.no_sweep:
         for thrust in [16e3, 18e3, 20e3, 22e3, 24e3, 26.3e3, 28e3, 30e3, 32e3]:
             r = master.simulate(seat["2.0"], spine["2.0"], args.stop, args.step,
-                                parameters={"Seat.catapultThrust": thrust})
+                                parameters={"Seat.catapultThrust": thrust,
+                                            "Seat.rocketBurnTime": 0.0})
             sweep.append({"catapult_thrust": thrust, **figures(r)})
             s = sweep[-1]
             print(f"catapult thrust {thrust / 1e3:5.1f} kN: pulse {s['peak_seat_g']:5.2f} g, "
