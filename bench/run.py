@@ -34,7 +34,6 @@ import measure  # noqa: E402
 import report  # noqa: E402
 
 ROOT = fmus.ROOT
-OUT = fmus.TARGET / "bench"
 
 
 def log(msg):
@@ -97,7 +96,10 @@ def main(argv=None):
     ap.add_argument("--skip-cargo", action="store_true",
                     help="reuse target/bench/{rod.txt,fmi_host.json,exact_ramp.csv}")
     ap.add_argument("--skip-sweep", action="store_true", help="no Dask sweep")
+    ap.add_argument("--out", type=Path, default=fmus.TARGET / "bench",
+                    help="where the report goes (default target/bench)")
     args = ap.parse_args(argv)
+    OUT = args.out.resolve()
     quick = args.quick
     cap = args.cap if args.cap is not None else (15.0 if quick else 240.0)
     OUT.mkdir(parents=True, exist_ok=True)
@@ -184,6 +186,7 @@ def main(argv=None):
         if quick:
             sweep_args.append("--quick")
         commands.append(" ".join(["python", "examples/sweep.py", *sweep_args[2:]]))
+        results["sweep"] = dict(error="examples/sweep.py did not finish")
         try:
             subprocess.run(sweep_args, cwd=ROOT, check=True, env=dict(
                 os.environ, VISCOELASTIC_SPINE_FMU2=str(spine["2.0"]),

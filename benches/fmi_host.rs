@@ -53,6 +53,7 @@ struct Timespec {
 extern "C" {
     fn clock_gettime(clock: c_int, ts: *mut Timespec) -> c_int;
     fn dlopen(filename: *const c_char, flags: c_int) -> *mut c_void;
+    fn _exit(status: c_int) -> !;
 }
 
 const CLOCK_THREAD_CPUTIME_ID: c_int = 3;
@@ -677,4 +678,13 @@ fn main() {
     }
     std::fs::write(&json_path, j).unwrap();
     println!("wrote {}", json_path.display());
+    if f.numpy2.is_some() {
+        // PythonFMU's library tears the embedded interpreter down from its static destructors
+        // at process exit, after the host has unloaded it, and corrupts the heap there
+        // (glibc aborts). Everything is written: leave without running exit handlers.
+        use std::io::Write as _;
+        let _ = std::io::stdout().flush();
+        // SAFETY: ends the process; no Rust state needs to be dropped.
+        unsafe { _exit(0) }
+    }
 }
