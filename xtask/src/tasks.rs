@@ -9,12 +9,14 @@ use crate::shell::{ensure_cargo_zigbuild, ensure_debian_packages, ensure_venv, r
 /// for the memory checks.
 const DEBIAN_PACKAGES: &[&str] = &["libclang-dev", "valgrind"];
 
-/// Tells the host tests where the packaged FMUs are, and that missing ones are a failure.
+/// Tells the host tests where the packaged FMUs are, and that missing ones are a failure; tools
+/// they start find the venv's Python, and plots never look for a display.
 fn with_fmus<'a>(cmd: &'a mut Command, ctx: &Ctx, fmus: &Fmus) -> &'a mut Command {
     cmd.env("VISCOELASTIC_SPINE_FMU2", &fmus.fmi2)
         .env("VISCOELASTIC_SPINE_FMU3", &fmus.fmi3)
         .env("VISCOELASTIC_SPINE_REQUIRE_FMUS", "1")
         .env("PATH", ctx.path_with_venv())
+        .env("MPLBACKEND", "Agg")
 }
 
 pub fn test(ctx: &Ctx) -> Result<(), String> {
