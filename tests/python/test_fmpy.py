@@ -20,6 +20,7 @@ from spine_support import (
     fmu_path,
     input_table,
     ramp_schedule,
+    target_dir,
 )
 
 SCALARS = [
@@ -46,6 +47,15 @@ def test_fmpy_validate_reports_no_problem(fmu):
     )
     assert done.returncode == 0, done.stdout + done.stderr
     assert "No problems found." in done.stdout
+
+
+def test_every_packaged_fmu_validates():
+    """`cargo xtask fmu` packages every FMU of the workspace (the spine, the no-op FMU, ...)."""
+    fmus = sorted((target_dir() / "fmu").glob("*/*.fmu"))
+    names = {(p.parent.name, p.name) for p in fmus}
+    assert {("2.0", "ViscoelasticSpine.fmu"), ("3.0", "ViscoelasticSpine.fmu")} <= names
+    for path in fmus:
+        assert validate_fmu(str(path)) == [], path
 
 
 def test_model_description_declares_what_the_ramp_tests_rely_on(version, fmu):
