@@ -8,6 +8,8 @@ from it by fmu-build, never kept by hand), laid out as the standard says:
     modelDescription.xml
     binaries/linux64/<modelIdentifier>.so        (FMI 2.0)
     binaries/x86_64-linux/<modelIdentifier>.so   (FMI 3.0)
+    documentation/index.html                     (the package's fmu-doc/index.html, if any)
+    documentation/LICENSE.txt | documentation/licenses/license.txt
 
 The binaries are plain release builds for this machine (the glibc 2.17 build for distribution is
 xtask's job).
@@ -24,6 +26,8 @@ REPO = Path(__file__).resolve().parents[2]
 
 #: Cargo package -> model identifier.
 PACKAGES = {"viscoelastic-spine": "ViscoelasticSpine", "ejection-seat": "EjectionSeat"}
+#: Cargo package -> its directory (which may hold fmu-doc/index.html).
+PACKAGE_DIRS = {"viscoelastic-spine": REPO, "ejection-seat": REPO / "fmus" / "ejection-seat"}
 
 
 def target_dir():
@@ -73,10 +77,14 @@ def package(pkg, dest):
     model_id = PACKAGES[pkg]
     library, out_dir = build(pkg)
     binary = library.read_bytes()
+    index = PACKAGE_DIRS[pkg] / "fmu-doc" / "index.html"
+    license_text = (REPO / "LICENSE").read_text()
     paths = {}
-    for version, descr, platform in [
-        ("2.0", out_dir / "fmi2" / "modelDescription.xml", "linux64"),
-        ("3.0", out_dir / "fmi3" / "modelDescription.xml", "x86_64-linux"),
+    for version, descr, platform, license_path in [
+        ("2.0", out_dir / "fmi2" / "modelDescription.xml", "linux64",
+         "documentation/LICENSE.txt"),
+        ("3.0", out_dir / "fmi3" / "modelDescription.xml", "x86_64-linux",
+         "documentation/licenses/license.txt"),
     ]:
         xml = descr.read_text()
         found = re.search(r'modelIdentifier="([^"]+)"', xml)
@@ -87,6 +95,9 @@ def package(pkg, dest):
         with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
             z.writestr("modelDescription.xml", xml)
             z.writestr(f"binaries/{platform}/{model_id}.so", binary)
+            if index.is_file():
+                z.writestr("documentation/index.html", index.read_text())
+            z.writestr(license_path, license_text)
         paths[version] = path
     return paths
 
