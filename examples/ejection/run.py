@@ -12,7 +12,7 @@
    the signal's peak, and fails (exit 1) if any differs by more than 1e-6;
 4. sweeps the catapult thrust (the seat pulse) through the master, with the rocket off so that
    the DRI and the peak stress are the catapult's (in the default ejection the rocket changes
-   neither);
+   neither), and the communication step (the coupling's first-order convergence);
 5. writes CSV results, summary.json and the pictures under target/examples/ejection/ (and, with
    --docs, the pictures into docs/img/ejection_*.png).
 """
@@ -93,7 +93,7 @@ def main(argv=None):
     ap.add_argument("--fmu-dir", type=Path, default=None,
                     help="take <dir>/<2.0|3.0>/<id>.fmu instead of packaging them here")
     ap.add_argument("--docs", action="store_true", help="also write docs/img/ejection_*.png")
-    ap.add_argument("--no-sweep", action="store_true", help="skip the catapult-thrust sweep")
+    ap.add_argument("--no-sweep", action="store_true", help="skip the thrust and step sweeps")
     args = ap.parse_args(argv)
 
     out = fmus.output_dir()
@@ -151,6 +151,21 @@ def main(argv=None):
                   f"exit {s['exit_velocity']:5.2f} m/s, DRI {s['dri']:5.2f}, "
                   f"peak stress {s['peak_compressive_stress'] / 1e3:7.1f} kPa")
         summary["sweep"] = sweep
+
+    # The co-simulation's own error: the Jacobi coupling holds each input over a step, so the
+    # results converge to first order in the communication step.
+    convergence = []
+    if not args.no_sweep:
+        for h in [1e-3, 5e-4, 2e-4, 1e-4, 5e-5]:
+            r = runs[REFERENCE] if h == args.step else master.simulate(
+                seat["2.0"], spine["2.0"], args.stop, h)
+            f = figures(r)
+            convergence.append({"communication_step": h, "dri": f["dri"],
+                                "exit_velocity": f["exit_velocity"],
+                                "peak_head_g": f["peak_head_g"]})
+            print(f"communication step {h:7.1e} s: DRI {f['dri']:.4f}, exit "
+                  f"{f['exit_velocity']:.4f} m/s, peak head {f['peak_head_g']:.3f} g")
+        summary["convergence"] = convergence
 
     pictures = {
         "ejection_accelerations.png": lambda p: plots.accelerations(ref, p),

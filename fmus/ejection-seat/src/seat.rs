@@ -32,7 +32,7 @@
 //! masses and the stroke.
 //!
 //! The integrator is the classical fourth-order Runge-Kutta method on sub-steps of at most
-//! [`Seat::internal_step_size`] (a few thousandths of the cushion's period and damping time),
+//! [`SeatParams::internal_step_size`] (a few thousandths of the cushion's period and damping time),
 //! each communication step split into equal sub-steps; the phase changes are located inside a
 //! sub-step by bisection on the sub-step length (to rounding), the rocket's burn-out exactly. The
 //! spine's load `H` is held over each communication step at the value set before it.
