@@ -1,6 +1,7 @@
 //! The FMU-state deserializer of the spine FMU on arbitrary bytes: it must refuse or accept
 //! without crashing, reading past the end or allocating without bound. Run (stable Rust, no
-//! sanitizer): `cd crates/fmu-shell && cargo fuzz run -s none deserialize fuzz/seeds -- -runs=100000`.
+//! sanitizer; new inputs go to the ignored `fuzz/corpus`, the committed seeds are only read):
+//! `cd crates/fmu-shell && cargo fuzz run -s none deserialize fuzz/corpus fuzz/seeds -- -runs=100000`
 //!
 //! A checksum guards the format, so random bytes rarely get past it; each input is therefore
 //! also tried with its checksum made right, and as the part after the instantiation token of a
