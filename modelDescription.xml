@@ -3,14 +3,14 @@
   The one source of truth for both FMUs. build.rs (through crates/fmu-build) reads this FMI 3.0
   description, checks it, generates the Rust variable table and derives the FMI 2.0 description.
   instantiationToken is the hash of this file with the token's own value left empty; after editing,
-  the build fails and prints the new token to paste here (or run
-  `cargo run -q -p fmu-build --example token -- modelDescription.xml`).
+  the build fails and prints the new token to paste here (the example "token" of crates/fmu-build
+  prints it too).
   Enumeration Material: Elastic = 1, Maxwell = 2 (FMI 2.0 tools traditionally count items from 1).
 -->
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ViscoelasticSpine"
-  instantiationToken="{d837e960-fd3f-ab8f-3b9a-a42ab33bc191}"
+  instantiationToken="{a21ccdd8-c258-859d-1578-3cb882b3af99}"
   description="Viscoelastic (Maxwell) rod model of the human spine under +Gz base acceleration (1968): head acceleration, stress along the spine, compression and peaks"
   author="ViscoelasticSpine developers"
   version="0.1.0"

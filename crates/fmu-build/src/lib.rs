@@ -300,6 +300,26 @@ fn fnv1a_128(bytes: &[u8]) -> u128 {
         .fold(OFFSET, |h, &b| (h ^ u128::from(b)).wrapping_mul(PRIME))
 }
 
+/// XML forbids `--` inside a comment; quick-xml reads it anyway, strict readers (libxml2 in fmpy,
+/// the fmi crate) refuse the whole file.
+fn check_comments(xml: &str) -> Result<(), Error> {
+    let mut rest = xml;
+    while let Some(start) = rest.find("<!--") {
+        let body = &rest[start + 4..];
+        let Some(end) = body.find("-->") else {
+            return err("an XML comment is not closed");
+        };
+        if body[..end].contains("--") || body[..end].ends_with('-') {
+            let line = xml[..xml.len() - body.len()].lines().count();
+            return err(format!(
+                "the XML comment starting on line {line} contains \"--\", which XML forbids"
+            ));
+        }
+        rest = &body[end + 3..];
+    }
+    Ok(())
+}
+
 fn parse_bool(s: &Option<String>, what: &str) -> Result<bool, Error> {
     match s.as_deref() {
         None | Some("false") => Ok(false),
@@ -338,6 +358,7 @@ fn is_c_identifier(s: &str) -> bool {
 
 /// Reads and checks an FMI 3.0 co-simulation description.
 pub fn parse(xml: &str) -> Result<Description, Error> {
+    check_comments(xml)?;
     let root: raw::Root =
         quick_xml::de::from_str(xml).map_err(|e| Error(format!("cannot parse XML: {e}")))?;
     if root.fmi_version.as_deref() != Some("3.0") {

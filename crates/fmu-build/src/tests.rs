@@ -380,3 +380,12 @@ fn unknown_annotation_setting_is_refused() {
         "{msg}"
     );
 }
+
+#[test]
+fn double_hyphen_in_a_comment_is_refused() {
+    let msg = refused(&edited(
+        "The one source of truth",
+        "The one source -- of truth",
+    ));
+    assert!(msg.contains("contains \"--\", which XML forbids"), "{msg}");
+}
