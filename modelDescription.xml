@@ -10,7 +10,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ViscoelasticSpine"
-  instantiationToken="{a21ccdd8-c258-859d-1578-3cb882b3af99}"
+  instantiationToken="{52194991-25e1-bfb7-f47a-f92644e7f3f6}"
   description="Viscoelastic (Maxwell) rod model of the human spine under +Gz base acceleration (1968): head acceleration, stress along the spine, compression and peaks"
   author="ViscoelasticSpine developers"
   version="0.1.0"
@@ -118,7 +118,7 @@
     <Float64 name="spineCompression" valueReference="14" causality="output" variability="continuous"
       declaredType="Length" description="Shortening of the spine u(0) - u(L), positive when the spine shortens"/>
     <Float64 name="peakHeadAcceleration" valueReference="15" causality="output" variability="continuous"
-      declaredType="Acceleration" description="Largest head acceleration so far (by magnitude, signed)"/>
+      declaredType="Acceleration" description="Largest (signed, most upward) head acceleration so far"/>
     <Float64 name="peakHeadAccelerationTime" valueReference="16" causality="output" variability="continuous"
       declaredType="Time" description="Time of peakHeadAcceleration"/>
     <Float64 name="peakCompressiveStress" valueReference="17" causality="output" variability="continuous"
