@@ -37,6 +37,7 @@ from pathlib import Path
 
 import numpy as np
 from scipy.optimize import minimize
+from tqdm import tqdm
 
 from spine import DENSITY, G, LENGTH, Spine, fig_setup, output_dir, overshoot_ramp, ramp
 
@@ -122,13 +123,13 @@ class Fitter:
         cov = scale**2 * np.linalg.inv(jac.T @ jac)
         return float(np.sqrt(cov[0, 0])), float(np.sqrt(cov[1, 1])), sigma, base
 
-    def bootstrap(self, e, eta, sigma, n, seed=SEED):
+    def bootstrap(self, e, eta, sigma, n, seed=SEED, progress=True):
         """Parametric bootstrap: refits to the fitted curve plus fresh Gaussian noise of the
         residuals' sigma; returns the (n, 2) fits."""
         rng = np.random.default_rng(seed + 1)
         base = self.model(e, eta)
         fits = []
-        for _ in range(n):
+        for _ in tqdm(range(n), desc="bootstrap", unit="fit", leave=False, disable=not progress):
             fake = base + rng.normal(0.0, sigma, size=len(base))
             fe, feta, _ = self.fit(start=(e, eta), head=fake, scan=False)
             fits.append((fe, feta))
@@ -242,7 +243,7 @@ def demo(spine, args, out, plt):
           f"{noisy['z_youngsModulus']:+.2f} and {noisy['z_viscosity']:+.2f} sigma; residual sigma "
           f"{sigma / plateau:.3%} of the plateau")
     if args.bootstrap:
-        fits = fitter.bootstrap(e, eta, sigma, args.bootstrap)
+        fits = fitter.bootstrap(e, eta, sigma, args.bootstrap, progress=not args.no_progress)
         bs = np.std(np.log(fits), axis=0, ddof=1)
         noisy["bootstrap"] = dict(n=args.bootstrap, rel_sd_youngsModulus=float(bs[0]),
                                   rel_sd_viscosity=float(bs[1]))
@@ -251,7 +252,8 @@ def demo(spine, args, out, plt):
     if args.seeds:
         # Coverage: the same fit over other noise draws; how often does +-2 sigma hold the truth?
         draws, covered = [], 0
-        for k in range(args.seeds):
+        for k in tqdm(range(args.seeds), desc="noise seeds", unit="fit", leave=False,
+                      disable=args.no_progress):
             t, base, head = synthesize(spine, ramp(plateau, rise), noise=0.01, plateau=plateau,
                                        seed=SEED + 1000 + k, cells=args.cells)
             f = Fitter(spine, t, list(zip(t, base)), head, cells=args.cells)
@@ -378,6 +380,7 @@ def main(argv=None):
                         help="refits for the parametric bootstrap (default 30, 0 with --quick)")
     parser.add_argument("--seeds", type=int, default=None,
                         help="noise draws for the coverage check (default 40, 0 with --quick)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bars")
     args = parser.parse_args(argv)
     if args.bootstrap is None:
         args.bootstrap = 0 if args.quick else 30
