@@ -227,6 +227,14 @@ def run_dlf(spine, plt, out, cells, quick) -> dict:
     fig.savefig(out / "dlf.png")
     plt.close(fig)
 
+    # The grid's largest values are not an artefact of N: the same points on finer grids.
+    refined = []
+    for ratio, kt in ((0.0, 1e-4), (0.0, 1e-2), (1.0, 0.1)):
+        eta = YOUNGS_MODULUS * T / (2 * kt)
+        values = [peak_dlf(spine, ratio * T, ratio * T + 16 * T, n, material="Maxwell",
+                           viscosity=eta) for n in (cells, 4 * cells)]
+        refined.append(dict(rise_over_T=ratio, kT=kt, cells=[cells, 4 * cells], dlf=values))
+
     # What does exceed 2: the same rod with an input that overshoots its plateau by 10 %.
     over = spine.simulate(
         [(0.0, 0.0), (T, 1.1), (1.5 * T, 1.0)], 0.3, dt=1e-3, outputs=("peakHeadAcceleration",),
@@ -242,12 +250,16 @@ def run_dlf(spine, plt, out, cells, quick) -> dict:
         "rise_over_T": ratios.tolist(),
         "kT": kts.tolist(),
         "runs": int(grid.size + elastic.size),
+        "refined": refined,
     }
     print("Dynamic load factor (peak head / plateau):")
     print(f"  elastic rod, rise <= 2 L/c: {result['elastic_short_rise_min']:.6f} .. "
           f"{result['elastic_max']:.6f}; rise > 2 L/c: max {result['elastic_long_rise_max']:.6f}")
     print(f"  Maxwell rod over {grid.size} runs (rise/T {ratios.min():g}..{ratios.max():g},"
           f" kT {kts.min():g}..{kts.max():g}): {grid.min():.6f} .. {grid.max():.6f}")
+    for r in refined:
+        print(f"  rise/T {r['rise_over_T']:g}, kT {r['kT']:g}: N = {r['cells'][0]} -> "
+              f"{r['dlf'][0]:.6f}, N = {r['cells'][1]} -> {r['dlf'][1]:.6f}")
     print(f"  Maxwell rod (1e7 P), input overshooting 10 % at the end of its ramp: "
           f"{result['overshoot_input_dlf']:.4f}")
     print(ANSWER)

@@ -115,6 +115,10 @@ def test_paper_dynamic_load_factor_answer(paper):
     # Maxwell rod: strictly below 2 over the whole grid, down to a step and to heavy damping ...
     assert 0.0 < dlf["maxwell_grid_min"] and dlf["maxwell_grid_max"] < 2.0
     assert 0.0 in dlf["rise_over_T"] and min(dlf["kT"]) <= 1e-4 and max(dlf["kT"]) >= 30
+    # ... and not because of the grid: four times the cells give the same load factors.
+    for r in dlf["refined"]:
+        coarse, fine = r["dlf"]
+        assert fine == pytest.approx(coarse, abs=1e-4) and fine < 2.0
     # ... while a 10 % overshoot of the input at the end of the ramp does exceed 2.
     assert dlf["overshoot_input_dlf"] > 2.0
     assert "exceed a dynamic load factor of 2 under a ramp? No." in stdout
