@@ -242,7 +242,6 @@ class Spine:
         key = (tuple(names), stress)
         if key in self._buffers:
             return self._buffers[key]
-        s = self._slave
         if self.fmi2:
             vrs = [self.vr[n] for n in names]
             if stress:
@@ -264,7 +263,6 @@ class Spine:
                 self._slave.fmi3GetFloat64(self._slave.component, vr, len(vrs), buf, n_values)
                 return np.frombuffer(buf, dtype=np.float64).copy()
 
-        del s
         self._buffers[key] = read
         return read
 
