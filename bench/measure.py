@@ -260,21 +260,25 @@ def accuracy_numpy(times, exact, ns, reps=3, cap=120.0):
     return rows
 
 
-def accuracy_mol(times, exact, ns, method, rtol=1e-10, cap=240.0, targets=(1e-4, 1e-6)):
+def accuracy_mol(times, exact, ns, method, rtol=1e-10, cap=120.0, targets=(1e-4, 1e-6)):
     """Error and CPU of the method of lines for each N until the smallest target is reached or
     the CPU cap for this method is spent. Returns (rows, capped) where capped says whether the
     cap stopped the sweep (or a run) before the smallest target was reached."""
     rows = []
     start = cpu()
+    # On a machine shared with other work CPU time runs slower than the clock: the wall-time
+    # cap (twice the CPU cap) bounds how long the sweep takes.
+    wall_end = time.monotonic() + 2.0 * cap
     capped = False
     for n in ns:
         remaining = cap - (cpu() - start)
-        if remaining <= 0:
+        if remaining <= 0 or time.monotonic() >= wall_end:
             capped = True
             break
         try:
             heads, c = MolRod(n).solve_ramp(PLATEAU, RISE, times, method=method, rtol=rtol,
-                                            deadline=cpu() + remaining)
+                                            deadline=cpu() + remaining,
+                                            wall_deadline=wall_end)
         except TimeoutError:
             rows.append(dict(cells=n, max_error=None, rms_error=None,
                              cpu_seconds=remaining, timed_out=True))

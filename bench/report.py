@@ -205,7 +205,7 @@ def render(results, img_prefix=""):
              "other processes on a shared machine do not inflate much (absolute figures still "
              "vary by some 10 % between runs here; ratios less).")
     L.append("")
-    L.append("Produced by (`cargo xtask bench` runs the same):")
+    L.append("Produced by `bench/run.py` (what `cargo xtask bench` runs), which ran:")
     L.append("")
     L.append("```")
     L.extend(results["commands"])
@@ -296,11 +296,11 @@ def render(results, img_prefix=""):
              "times of every N divisible by 25) against the exact solution "
              "(`examples/exact_reference`, the reflection expansion of `tests/common/exact.rs`). "
              "The FMU gets the ramp exactly (FMI 2.0 input derivatives, its corner on a "
-             "communication point); its CPU counts from instantiation to the last step (not "
-             "unpacking the archive). The method of lines restarts at the ramp's corner and gets "
+             "communication point); its CPU counts from `fmi2Instantiate` to the last step (not "
+             "unpacking the archive and loading the library, which a sweep does once). The method of lines restarts at the ramp's corner and gets "
              "the exact constant Jacobian (sparse for BDF, dense for LSODA), rtol 1e-10, per-"
-             f"component atol scaled likewise; each solver's sweep stops at {results['cap']:.0f} s "
-             "CPU.")
+             f"component atol scaled likewise; each solver's sweep doubles N from 25 and stops at "
+             f"{results['cap']:.0f} s CPU (or twice that in wall time).")
     L.append("")
     L.append(f"![error vs CPU]({img_prefix}bench_error_vs_cpu.png)")
     L.append("")

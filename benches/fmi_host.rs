@@ -11,8 +11,8 @@
 //! - Accuracy per cost: the spine FMU (FMI 2.0, the ramp given exactly through input derivatives,
 //!   its corner on a communication point) at N = 25 ... 3200, head acceleration at
 //!   `t_j = j waveTravelTime / 25` (grid times of every N used) against the exact solution of
-//!   `tests/common/exact.rs`; CPU time of the whole run from instantiation (which loads the
-//!   library) to the last step, without unpacking the archive.
+//!   `tests/common/exact.rs`; CPU time of the whole run from `fmi2Instantiate` to the last step
+//!   (unpacking the archive and loading the library, once per process in a sweep, excluded).
 //!
 //! Run: `cargo bench --bench fmi_host -- [--quick] [--json PATH]` after `cargo xtask fmu`.
 //! FMUs: `target/fmu/<2.0|3.0>/{ViscoelasticSpine,NoopFmu}.fmu`, or the paths in
@@ -124,6 +124,8 @@ struct Slave2 {
     time: f64,
     vr_input: u32,
     vr_head: u32,
+    /// Thread CPU time just before `fmi2Instantiate` (after the library was loaded).
+    instantiated_at: f64,
 }
 
 impl Slave2 {
@@ -140,6 +142,7 @@ impl Slave2 {
         let name = CString::new("bench").unwrap();
         let guid = CString::new(md.guid.as_str()).unwrap();
         let resources = CString::new(import.canonical_resource_path_string()).unwrap();
+        let instantiated_at = cpu();
         // SAFETY: valid C strings and callbacks that outlive the instance.
         let c = unsafe {
             binding.fmi2Instantiate(
@@ -161,6 +164,7 @@ impl Slave2 {
             time: 0.0,
             vr_input: 0,
             vr_head: 0,
+            instantiated_at,
         };
         s.vr_input = s.vr("baseAcceleration").expect("an input baseAcceleration");
         s.vr_head = s
@@ -510,7 +514,7 @@ fn reference() -> (Vec<f64>, Vec<f64>) {
 
 /// One run of the spine FMU over the evaluation times with the exact ramp (FMI 2.0 input
 /// derivatives; the corner at `RISE` is a communication point): heads at `times`, CPU seconds
-/// from instantiation to the last step.
+/// from `fmi2Instantiate` to the last step.
 fn accuracy_run(path: &Path, cells: u32, times: &[f64]) -> (Vec<f64>, f64) {
     let mut points: Vec<f64> = times.to_vec();
     points.push(RISE);
@@ -519,8 +523,8 @@ fn accuracy_run(path: &Path, cells: u32, times: &[f64]) -> (Vec<f64>, f64) {
     // Unpacking the archive and loading the library are a fixed cost of any FMU, paid once per
     // process in a sweep: the cost counted is that of the simulation, from instantiation on.
     let import: Fmi2Import = fmi::import::from_path(path).expect("unpack the FMI 2.0 FMU");
-    let start = cpu();
     let mut s = Slave2::open(import);
+    let start = s.instantiated_at;
     s.initialize(Some(cells as i32));
     let mut heads = Vec::with_capacity(times.len());
     let mut t = 0.0;

@@ -5,7 +5,7 @@ Staggered second-order discretisation of ``rho v_t = sigma_x``, ``sigma_t = E (v
 node velocities ``v_1 .. v_N`` (``v_0`` is the base, moved by the input; the head node carries half
 a cell's mass) and element stresses ``sigma_{1/2} .. sigma_{N-1/2}``. The system is linear,
 ``y' = J y + b(t)``, so the solvers get the exact constant Jacobian (sparse for BDF, dense for
-LSODA, which takes no sparse matrix). Head acceleration ``v_N' = -2 sigma_{N-1/2} / (rho dx)``.
+LSODA, which takes no sparse matrix, up to N = 1600). Head acceleration ``v_N' = -2 sigma_{N-1/2} / (rho dx)``.
 The base velocity is the exact integral of the ramp; the ramp's corner is a breakpoint where the
 integration restarts (as a Modelica tool restarts at an event), so no solver steps across it.
 """
@@ -18,6 +18,11 @@ import scipy.sparse as sp
 from scipy.integrate import solve_ivp
 
 from .moc_numpy import DENSITY, LENGTH, VISCOSITY, YOUNGS_MODULUS
+
+
+# Above this, a dense Jacobian (2N x 2N) would cost more memory and factorisation time than
+# LSODA's own finite differences, which it needs only if it switches to its stiff method.
+DENSE_JACOBIAN_MAX_CELLS = 1600
 
 
 class MolRod:
@@ -56,9 +61,10 @@ class MolRod:
         return -2.0 * y[2 * self.n - 1] / (self.rho * self.dx)
 
     def solve_ramp(self, plateau, rise, times, method="BDF", rtol=1e-6, atol=None,
-                   deadline=None):
+                   deadline=None, wall_deadline=None):
         """Head accelerations at ``times`` for the ramp input; ``(values, cpu_seconds)``.
-        ``deadline`` (a ``time.process_time()`` value) aborts with TimeoutError."""
+        ``deadline`` (a ``time.process_time()`` value) or ``wall_deadline`` (a
+        ``time.monotonic()`` value) aborts with TimeoutError."""
         times = np.asarray(times, dtype=float)
         n = self.n
         if atol is None:
@@ -67,7 +73,7 @@ class MolRod:
                                    np.full(n, rtol * self.rho * plateau * self.n * self.dx)])
         jac = self.jac
         dense_jac = None
-        if method == "LSODA":
+        if method == "LSODA" and n <= DENSE_JACOBIAN_MAX_CELLS:
             dense_jac = jac.toarray()
         bc = self.base_coupling
 
@@ -76,7 +82,9 @@ class MolRod:
 
         def rhs(t, y):
             if deadline is not None and time.process_time() > deadline:
-                raise TimeoutError("cap reached")
+                raise TimeoutError("CPU cap reached")
+            if wall_deadline is not None and time.monotonic() > wall_deadline:
+                raise TimeoutError("wall-time cap reached")
             dy = jac @ y
             dy[n] += bc * base_velocity(t)
             return dy
@@ -89,14 +97,21 @@ class MolRod:
             if hi <= lo:
                 continue
             sel = (times > lo) & (times <= hi)
-            kw = dict(method=method, rtol=rtol, atol=atol, dense_output=True)
-            # LSODA takes a dense Jacobian only, through a callable.
-            kw["jac"] = (lambda t, y: dense_jac) if method == "LSODA" else jac
+            # Only the solution at the evaluation times (and the interval's end, where the next
+            # interval starts) is kept: a dense output of every step would hold gigabytes at
+            # large N.
+            t_eval = np.union1d(times[sel], [hi])
+            kw = dict(method=method, rtol=rtol, atol=atol, t_eval=t_eval)
+            if method != "LSODA":
+                kw["jac"] = jac
+            elif dense_jac is not None:
+                # LSODA takes a dense Jacobian only, through a callable.
+                kw["jac"] = lambda t, y: dense_jac
             res = solve_ivp(rhs, (lo, hi), y0, **kw)
             if not res.success:
                 raise RuntimeError(f"{method} failed at N = {n}: {res.message}")
+            heads = -2.0 * res.y[2 * n - 1] / (self.rho * self.dx)
             if np.any(sel):
-                ys = res.sol(times[sel])
-                out[sel] = -2.0 * ys[2 * n - 1] / (self.rho * self.dx)
+                out[sel] = heads[np.searchsorted(t_eval, times[sel])]
             y0 = res.y[:, -1]
         return out, time.process_time() - start
