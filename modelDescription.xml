@@ -6,11 +6,14 @@
   the build fails and prints the new token to paste here (the example "token" of crates/fmu-build
   prints it too).
   Enumeration Material: Elastic = 1, Maxwell = 2 (FMI 2.0 tools traditionally count items from 1).
+  Everything is measured from the 1 g rest state, since gravity is not in the rod model:
+  baseAcceleration is kinematic (0 at rest), stresses and hipForce are beyond their rest values
+  (exact by linearity: the response to gravity alone is added by whoever needs the totals).
 -->
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ViscoelasticSpine"
-  instantiationToken="{52194991-25e1-bfb7-f47a-f92644e7f3f6}"
+  instantiationToken="{931817a7-a98b-a254-075a-ed939eeb78a4}"
   description="Viscoelastic (Maxwell) rod model of the human spine under +Gz base acceleration (1968): head acceleration, stress along the spine, compression and peaks"
   author="ViscoelasticSpine developers"
   version="0.1.0"
@@ -57,6 +60,20 @@
       <BaseUnit kg="1" m="-1" s="-1"/>
       <DisplayUnit name="poise" factor="10"/>
     </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
+      <DisplayUnit name="cm2" factor="10000"/>
+      <DisplayUnit name="in2" factor="1550.0031000062002"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+      <DisplayUnit name="lb" factor="2.2046226218487757"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+      <DisplayUnit name="kN" factor="0.001"/>
+      <DisplayUnit name="lbf" factor="0.22480894309971047"/>
+    </Unit>
     <Unit name="kg/m3">
       <BaseUnit kg="1" m="-3"/>
       <DisplayUnit name="slug/ft3" factor="0.0019403203319797162"/>
@@ -72,6 +89,10 @@
     <Float64Type name="Modulus" quantity="Pressure" unit="Pa" displayUnit="MPa"/>
     <Float64Type name="Stress" quantity="Pressure" unit="Pa" displayUnit="kPa"/>
     <Float64Type name="Viscosity" quantity="DynamicViscosity" unit="Pa.s" displayUnit="poise"/>
+    <Float64Type name="Area" quantity="Area" unit="m2" displayUnit="cm2"/>
+    <Float64Type name="Mass" quantity="Mass" unit="kg"/>
+    <Float64Type name="Force" quantity="Force" unit="N" displayUnit="kN"/>
+    <Float64Type name="Deflection" quantity="Length" unit="m"/>
     <EnumerationType name="Material">
       <Item name="Elastic" value="1" description="Linear elastic rod (no damping)"/>
       <Item name="Maxwell" value="2" description="Maxwell viscoelastic rod (spring and dashpot in series)"/>
@@ -127,6 +148,17 @@
       declaredType="Length" description="Distance from the hip where peakCompressiveStress occurred"/>
     <Float64 name="peakStressTime" valueReference="19" causality="output" variability="continuous"
       declaredType="Time" description="Time of peakCompressiveStress"/>
+    <Float64 name="crossSectionArea" valueReference="20" causality="parameter" variability="fixed"
+      declaredType="Area" start="0.0212"
+      description="Cross-section area A of the rod, > 0: only hipForce and spineMass depend on it; default: rho A L = 29.97 kg, a typical effective upper-body mass"/>
+    <Float64 name="spineMass" valueReference="21" causality="calculatedParameter" variability="fixed"
+      declaredType="Mass" description="Mass of the rod, density * crossSectionArea * length (leave it out of the seat's occupant mass)"/>
+    <Float64 name="hipForce" valueReference="22" causality="output" variability="continuous"
+      declaredType="Force" description="Load of the spine on the pelvis beyond the 1 g rest load, -crossSectionArea * hipStress, positive in compression"/>
+    <Float64 name="dynamicResponseIndex" valueReference="23" causality="output" variability="continuous"
+      description="Dynamic Response Index so far, omega^2 max(x) / g of x'' + 2 zeta omega x' + omega^2 x = baseAcceleration (omega = 52.9 rad/s, zeta = 0.224); 18 is about 5 % risk of spinal injury"/>
+    <Float64 name="driDeflection" valueReference="24" causality="output" variability="continuous"
+      declaredType="Deflection" description="Deflection x of the DRI model, positive in compression"/>
     <Float64 name="stress" valueReference="100" causality="output" variability="continuous"
       declaredType="Stress" description="Stress at x = 0, L/10, ..., L (negative in compression); FMI 2.0: stress[1] ... stress[11]">
       <Dimension start="11"/>
@@ -142,6 +174,9 @@
     <Output valueReference="17" dependencies=""/>
     <Output valueReference="18" dependencies=""/>
     <Output valueReference="19" dependencies=""/>
+    <Output valueReference="22" dependencies=""/>
+    <Output valueReference="23" dependencies=""/>
+    <Output valueReference="24" dependencies=""/>
     <Output valueReference="100" dependencies=""/>
     <InitialUnknown valueReference="8"/>
     <InitialUnknown valueReference="9"/>
@@ -154,6 +189,10 @@
     <InitialUnknown valueReference="17"/>
     <InitialUnknown valueReference="18"/>
     <InitialUnknown valueReference="19"/>
+    <InitialUnknown valueReference="21"/>
+    <InitialUnknown valueReference="22"/>
+    <InitialUnknown valueReference="23"/>
+    <InitialUnknown valueReference="24"/>
     <InitialUnknown valueReference="100"/>
   </ModelStructure>
 

@@ -6,6 +6,7 @@
 //! freely, the calculated parameters follow them); the [`Rod`] is built, and the parameters
 //! validated, when initialization ends.
 
+use crate::dri::{Dri, G as DRI_G, OMEGA as DRI_OMEGA};
 use crate::rod::{Material, Outputs, Rod, RodParams, StepError, CELLS_MAX, CELLS_MIN, STATIONS};
 use fmu_shell::{Model, ModelInfo, StepFailure};
 
@@ -23,8 +24,18 @@ pub const STRAIN_LIMIT: f64 = 0.1;
 /// The internal step must stay below this fraction of the relaxation time `viscosity / E`.
 pub const RESOLUTION_FRACTION: f64 = 0.1;
 
-/// Version of the byte layout of [`SpineModel::encode_state`].
-const STATE_VERSION: u8 = 1;
+/// Version of the byte layout of [`SpineModel::encode_state`] (2: cross-section area and the DRI
+/// model's state added).
+const STATE_VERSION: u8 = 2;
+
+/// Checks a cross-section area alone.
+fn check_area(area: f64) -> Result<(), String> {
+    if area.is_finite() && area > 0.0 {
+        Ok(())
+    } else {
+        Err(format!("crossSectionArea must be > 0 m2, got {area}"))
+    }
+}
 
 fn material_from_fmi(v: i64) -> Option<Material> {
     match v {
@@ -56,7 +67,11 @@ pub fn start_params() -> RodParams {
 /// One FMU instance's model: parameters, and the rod once initialized.
 pub struct SpineModel {
     params: RodParams,
+    /// Cross-section area of the rod (m2): only the hip force and the mass depend on it.
+    area: f64,
     rod: Option<Rod>,
+    /// The Dynamic Response Index model, driven by the same base acceleration as the rod.
+    dri: Dri,
     /// Input before the rod exists (afterwards the rod holds it).
     input: f64,
     input_derivative: f64,
@@ -129,7 +144,9 @@ impl Model for SpineModel {
     fn instantiate() -> Self {
         SpineModel {
             params: start_params(),
+            area: start::CROSS_SECTION_AREA,
             rod: None,
+            dri: Dri::REST,
             input: start::BASE_ACCELERATION,
             input_derivative: 0.0,
             strain_warned: false,
@@ -152,6 +169,11 @@ impl Model for SpineModel {
             vr::WAVE_SPEED => p.wave_speed(),
             vr::WAVE_TRAVEL_TIME => p.wave_travel_time(),
             vr::INTERNAL_STEP_SIZE => p.internal_step_size(),
+            vr::CROSS_SECTION_AREA => self.area,
+            vr::SPINE_MASS => p.density * self.area * p.length,
+            vr::HIP_FORCE => -self.area * o.stress[0],
+            vr::DYNAMIC_RESPONSE_INDEX => self.dri.index(),
+            vr::DRI_DEFLECTION => self.dri.deflection(),
             vr::HEAD_ACCELERATION => o.head_acceleration,
             vr::HIP_STRESS => o.stress[0],
             vr::SPINE_COMPRESSION => o.compression,
@@ -188,6 +210,10 @@ impl Model for SpineModel {
             vr::YOUNGS_MODULUS => {
                 Self::check_alone(|p| p.youngs_modulus = v)?;
                 self.params.youngs_modulus = v;
+            }
+            vr::CROSS_SECTION_AREA => {
+                check_area(v)?;
+                self.area = v;
             }
             vr::VISCOSITY => {
                 Self::check_alone(|p| p.viscosity = v)?;
@@ -267,6 +293,18 @@ impl Model for SpineModel {
             vr::HEAD_ACCELERATION => rates.head_acceleration,
             vr::HIP_STRESS => rates.stress[0],
             vr::SPINE_COMPRESSION => rates.compression,
+            vr::HIP_FORCE => -self.area * rates.stress[0],
+            vr::DRI_DEFLECTION => self.dri.deflection_rate(),
+            // The running maximum rises only while the deflection is at it and growing.
+            vr::DYNAMIC_RESPONSE_INDEX => {
+                let at_max =
+                    DRI_OMEGA * DRI_OMEGA * self.dri.deflection() / DRI_G >= self.dri.index();
+                if at_max && self.dri.deflection_rate() > 0.0 {
+                    DRI_OMEGA * DRI_OMEGA * self.dri.deflection_rate() / DRI_G
+                } else {
+                    0.0
+                }
+            }
             vr::STRESS => return put_stress(out, &rates.stress),
             // Running extremes are piecewise constant.
             vr::PEAK_HEAD_ACCELERATION
@@ -288,6 +326,7 @@ impl Model for SpineModel {
         rod.set_input(self.input, self.input_derivative)
             .map_err(|e| e.to_string())?;
         self.rod = Some(rod);
+        self.dri = Dri::REST;
         self.strain_warned = false;
         self.resolution_warned = false;
         Ok(())
@@ -297,10 +336,14 @@ impl Model for SpineModel {
         let Some(rod) = &mut self.rod else {
             return Err(StepFailure::Error("the rod is not initialized".into()));
         };
+        // The DRI model sees the rod's input over the step: value and slope at its start.
+        let (a0, a1) = rod.input();
         rod.advance(h).map_err(|e| match e {
             StepError::NonFinite(m) => StepFailure::Discard(m),
             StepError::InvalidStep(m) => StepFailure::Error(m),
-        })
+        })?;
+        self.dri.advance(a0, a1, h);
+        Ok(())
     }
 
     fn time(&self) -> f64 {
@@ -344,6 +387,9 @@ impl Model for SpineModel {
         }
         out.push(material_to_fmi(p.material) as u8);
         out.extend_from_slice(&p.cells.to_le_bytes());
+        for x in std::iter::once(self.area).chain(self.dri.to_array()) {
+            out.extend_from_slice(&x.to_le_bytes());
+        }
         out.extend_from_slice(&self.input.to_le_bytes());
         out.extend_from_slice(&self.input_derivative.to_le_bytes());
         out.push(u8::from(self.strain_warned));
@@ -387,6 +433,14 @@ impl Model for SpineModel {
         let mut c = [0u8; 4];
         c.copy_from_slice(take(4)?);
         let cells = u32::from_le_bytes(c);
+        let area = f64_at(take(8)?);
+        check_area(area).map_err(|e| format!("spine state: {e}"))?;
+        let mut dri_state = [0.0; 3];
+        for x in &mut dri_state {
+            *x = f64_at(take(8)?);
+        }
+        let dri = Dri::from_array(dri_state)
+            .ok_or_else(|| "spine state has a non-finite DRI state".to_string())?;
         let input = f64_at(take(8)?);
         let input_derivative = f64_at(take(8)?);
         let warned = take(1)?[0] != 0;
@@ -436,6 +490,8 @@ impl Model for SpineModel {
             other => return Err(format!("spine state has a bad rod flag {other}")),
         };
         self.params = params;
+        self.area = area;
+        self.dri = dri;
         self.rod = rod;
         self.input = input;
         self.input_derivative = input_derivative;
@@ -507,6 +563,57 @@ mod tests {
         }
         b.get_f64(vr::STRESS, &mut y).unwrap();
         assert_eq!(x.map(f64::to_bits), y.map(f64::to_bits));
+    }
+
+    #[test]
+    fn hip_force_and_dri_follow_the_rod_and_the_input() {
+        let mut m = SpineModel::instantiate();
+        let mut out = [0.0];
+        // The default area gives a typical effective upper-body mass.
+        m.get_f64(vr::SPINE_MASS, &mut out).unwrap();
+        assert!((out[0] - 1855.4 * 0.0212 * 0.762).abs() < 1e-12);
+        assert!((29.0..31.0).contains(&out[0]));
+        m.set_f64(vr::CROSS_SECTION_AREA, &[0.03]).unwrap();
+        m.exit_initialization().unwrap();
+        let mut dri = Dri::REST;
+        let mut t = 0.0;
+        for k in 0..300 {
+            // A ramp given with its slope, then a plateau held: the DRI model sees both.
+            let (a, slope) = if k < 50 {
+                (4.5 * 9.81 * t / 0.05, 4.5 * 9.81 / 0.05)
+            } else {
+                (4.5 * 9.81, 0.0)
+            };
+            m.set_f64(vr::BASE_ACCELERATION, &[a]).unwrap();
+            m.set_input_derivative(vr::BASE_ACCELERATION, slope)
+                .unwrap();
+            m.step(1e-3).unwrap();
+            dri.advance(a, slope, 1e-3);
+            t += 1e-3;
+            let (mut f, mut s) = ([0.0], [0.0]);
+            m.get_f64(vr::HIP_FORCE, &mut f).unwrap();
+            m.get_f64(vr::HIP_STRESS, &mut s).unwrap();
+            assert_eq!(f[0], -0.03 * s[0]);
+            m.get_f64(vr::DYNAMIC_RESPONSE_INDEX, &mut out).unwrap();
+            assert_eq!(out[0], dri.index());
+            m.get_f64(vr::DRI_DEFLECTION, &mut out).unwrap();
+            assert_eq!(out[0], dri.deflection());
+        }
+        // Compression at the hip under an upward base acceleration: a positive load on the seat.
+        m.get_f64(vr::HIP_FORCE, &mut out).unwrap();
+        assert!(out[0] > 0.0);
+        assert!(dri.index() > 4.5);
+        // The state carries the area and the DRI model.
+        let mut bytes = Vec::new();
+        m.encode_state(&mut bytes);
+        let mut b = SpineModel::instantiate();
+        b.decode_state(&bytes).unwrap();
+        b.get_f64(vr::CROSS_SECTION_AREA, &mut out).unwrap();
+        assert_eq!(out[0], 0.03);
+        b.get_f64(vr::DYNAMIC_RESPONSE_INDEX, &mut out).unwrap();
+        assert_eq!(out[0], dri.index());
+        let e = b.set_f64(vr::CROSS_SECTION_AREA, &[0.0]).unwrap_err();
+        assert_eq!(e, "crossSectionArea must be > 0 m2, got 0");
     }
 
     #[test]

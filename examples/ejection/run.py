@@ -30,7 +30,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-import fmus  # noqa: E402
+import build_fmus as fmus  # noqa: E402
 import master  # noqa: E402
 import plots  # noqa: E402
 import ssp  # noqa: E402
