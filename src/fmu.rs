@@ -599,6 +599,18 @@ mod tests {
             m.get_f64(vr::DRI_DEFLECTION, &mut out).unwrap();
             assert_eq!(out[0], dri.deflection());
         }
+        // Output derivatives: the hip force's from the stress rate; the running DRI's is 0 once
+        // its maximum has passed (the response has decayed below the first overshoot here).
+        let (mut rate, mut srate) = ([0.0], [0.0]);
+        m.get_output_derivative(vr::HIP_FORCE, &mut rate).unwrap();
+        m.get_output_derivative(vr::HIP_STRESS, &mut srate).unwrap();
+        assert_eq!(rate[0], -0.03 * srate[0]);
+        m.get_output_derivative(vr::DYNAMIC_RESPONSE_INDEX, &mut rate)
+            .unwrap();
+        assert_eq!(rate[0], 0.0);
+        m.get_output_derivative(vr::DRI_DEFLECTION, &mut rate)
+            .unwrap();
+        assert_eq!(rate[0], dri.deflection_rate());
         // Compression at the hip under an upward base acceleration: a positive load on the seat.
         m.get_f64(vr::HIP_FORCE, &mut out).unwrap();
         assert!(out[0] > 0.0);
@@ -614,6 +626,29 @@ mod tests {
         assert_eq!(out[0], dri.index());
         let e = b.set_f64(vr::CROSS_SECTION_AREA, &[0.0]).unwrap_err();
         assert_eq!(e, "crossSectionArea must be > 0 m2, got 0");
+    }
+
+    #[test]
+    fn dri_rises_at_its_rate_while_the_deflection_grows() {
+        let mut m = SpineModel::instantiate();
+        m.exit_initialization().unwrap();
+        m.set_f64(vr::BASE_ACCELERATION, &[10.0 * DRI_G]).unwrap();
+        // Before the first maximum (t < pi / omega_d, about 61 ms) the deflection is the maximum.
+        for _ in 0..30 {
+            m.step(1e-3).unwrap();
+        }
+        let (mut rate, mut index, mut x) = ([0.0], [0.0], [0.0]);
+        m.get_output_derivative(vr::DYNAMIC_RESPONSE_INDEX, &mut rate)
+            .unwrap();
+        m.get_output_derivative(vr::DRI_DEFLECTION, &mut x).unwrap();
+        assert!(x[0] > 0.0);
+        assert_eq!(rate[0], DRI_OMEGA * DRI_OMEGA * x[0] / DRI_G);
+        // A tiny step on: the index grows by its rate times the step, to first order.
+        m.get_f64(vr::DYNAMIC_RESPONSE_INDEX, &mut index).unwrap();
+        let before = index[0];
+        m.step(1e-7).unwrap();
+        m.get_f64(vr::DYNAMIC_RESPONSE_INDEX, &mut index).unwrap();
+        assert!(((index[0] - before) / 1e-7 - rate[0]).abs() < 1e-4 * rate[0]);
     }
 
     #[test]
