@@ -8,8 +8,10 @@
   each signal's peak with the same communication step; the DRI of the coupled run equals an
   independent exact solution driven by the recorded hip acceleration.
 
-The FMUs are built and packaged by examples/ejection/build_fmus.py (release builds of this checkout),
-or taken from $EJECTION_FMU_DIR/<2.0|3.0>/ when that is set (e.g. target/fmu from xtask).
+The FMUs are taken from $EJECTION_FMU_DIR/<2.0|3.0>/ when that is set; else from beside the spine
+FMU that `cargo xtask test` names in $VISCOELASTIC_SPINE_FMU2 (xtask packages every FMU of the
+workspace into target/fmu/<version>/); else they are built and packaged here by
+examples/ejection/build_fmus.py (release builds of this checkout).
 """
 
 import os
@@ -43,6 +45,9 @@ SEAT = dict(seatMass=80.0, occupantMass=45.0, spineMass=29.97287376, catapultThr
 def fmus():
     """{"EjectionSeat": {"2.0": path, "3.0": path}, "ViscoelasticSpine": {...}}."""
     given = os.environ.get("EJECTION_FMU_DIR")
+    spine2 = os.environ.get("VISCOELASTIC_SPINE_FMU2")
+    if not given and spine2 and (Path(spine2).parent / "EjectionSeat.fmu").is_file():
+        given = str(Path(spine2).parent.parent)
     if given:
         paths = {m: {v: Path(given) / v / f"{m}.fmu" for v in ("2.0", "3.0")}
                  for m in ej_fmus.PACKAGES.values()}
