@@ -33,7 +33,7 @@ fn refused(xml: &str) -> String {
 fn spine_description_is_accepted() {
     let d = parse(XML).unwrap();
     assert_eq!(d.model_identifier, "ViscoelasticSpine");
-    assert_eq!(d.variables.len(), 20);
+    assert_eq!(d.variables.len(), 25);
     assert!(d.fmi2_can_interpolate_inputs);
     assert_eq!(d.max_output_derivative_order, 1);
     let stress = d.variables.iter().find(|v| v.name == "stress").unwrap();
@@ -126,9 +126,9 @@ fn start_on_calculated_output_is_refused() {
 
 #[test]
 fn undefined_declared_type_is_refused() {
-    let msg = refused(&edited("declaredType=\"Density\"", "declaredType=\"Mass\""));
+    let msg = refused(&edited("declaredType=\"Density\"", "declaredType=\"Undefined\""));
     assert!(
-        msg.contains("declaredType \"Mass\" is not defined"),
+        msg.contains("declaredType \"Undefined\" is not defined"),
         "{msg}"
     );
 }
@@ -299,10 +299,10 @@ fn fmi2_description_is_derived() {
         attr_of(&x[mat..], "<Enumeration", "declaredType"),
         Some("Material")
     );
-    // 8 scalar outputs + 11 stress elements, all without dependencies.
+    // 11 scalar outputs + 11 stress elements, all without dependencies.
     let outputs = &x[x.find("<Outputs>").unwrap()..x.find("</Outputs>").unwrap()];
-    assert_eq!(outputs.matches("<Unknown ").count(), 19);
-    assert_eq!(outputs.matches("dependencies=\"\"").count(), 19);
+    assert_eq!(outputs.matches("<Unknown ").count(), 22);
+    assert_eq!(outputs.matches("dependencies=\"\"").count(), 22);
     // The result is itself well-formed XML.
     quick_xml::de::from_str::<raw::Ignored>(&x).unwrap();
 }
@@ -334,7 +334,7 @@ fn fmi2_indices_are_one_based_positions() {
     sorted.sort_unstable();
     assert_eq!(list, sorted, "InitialUnknowns must be sorted by index");
     assert_eq!(names[list[0] - 1], "waveSpeed");
-    assert_eq!(list.len(), 3 + 8 + 11);
+    assert_eq!(list.len(), 4 + 11 + 11);
 }
 
 #[test]
