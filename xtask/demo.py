@@ -2,7 +2,9 @@
 
 Prints a table of the peaks, and writes target/demo/ramp_4.5g.csv and target/demo/ramp_4.5g.png.
 FMI 2.0 gets the ramp exactly (input derivatives, with the corners on communication points);
-FMI 3.0 has no input derivatives, so its input is held over each communication step.
+FMI 3.0 has no input derivatives, so its input is held over each communication step: it gets the
+ramp's value at the middle of each step (the step's mean on a linear piece), which keeps the
+error second order in the step.
 """
 
 import argparse
@@ -56,10 +58,16 @@ def fix_fmpy_input_derivative_buffer():
     simulation.Input.__init__ = init
 
 
-def input_table():
-    # Every corner twice: at a repeated table time fmpy sends the slope after the corner, and it
-    # sends slope 0 at the first table point, hence the lead-in before t = 0.
-    points = [(-1.0, 0.0), (0.0, 0.0), (0.0, 0.0), (RISE, PLATEAU), (RISE, PLATEAU), (STOP, PLATEAU)]
+def input_table(version):
+    if version == "2.0":
+        # Every corner twice: at a repeated table time fmpy sends the slope after the corner, and
+        # it sends slope 0 at the first table point, hence the lead-in before t = 0.
+        points = [(-1.0, 0.0), (0.0, 0.0), (0.0, 0.0), (RISE, PLATEAU), (RISE, PLATEAU), (STOP, PLATEAU)]
+    else:
+        # fmpy samples the table at each communication point and the FMU holds that value: the
+        # table shifted by half a step makes it the value at the step's middle.
+        half = STEP / 2
+        points = [(-1.0, 0.0), (-half, 0.0), (RISE - half, PLATEAU), (STOP, PLATEAU)]
     return np.array(points, dtype=[("time", np.float64), ("baseAcceleration", np.float64)])
 
 
@@ -70,7 +78,7 @@ def run(fmu, version):
         start_time=0.0,
         stop_time=STOP,
         output_interval=STEP,
-        input=input_table(),
+        input=input_table(version),
         set_input_derivatives=(version == "2.0"),
         output=OUTPUTS + stations,
     )
@@ -114,8 +122,8 @@ def main():
     a2, a3 = runs["FMI 2.0"], runs["FMI 3.0"]
     if len(a2["time"]) == len(a3["time"]):
         gap = np.max(np.abs(a2["headAcceleration"] - a3["headAcceleration"])) / PLATEAU
-        print(f"FMI 3.0 holds its input over each step: its head acceleration differs from FMI 2.0's "
-              f"by at most {gap:.2e} of the plateau")
+        print(f"FMI 3.0 holds its input over each step (here the value at the step's middle): its head "
+              f"acceleration differs from FMI 2.0's by at most {gap:.2e} of the plateau")
 
     csv_path = args.out / "ramp_4.5g.csv"
     with open(csv_path, "w", newline="") as f:
