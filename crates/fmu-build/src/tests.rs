@@ -126,7 +126,10 @@ fn start_on_calculated_output_is_refused() {
 
 #[test]
 fn undefined_declared_type_is_refused() {
-    let msg = refused(&edited("declaredType=\"Density\"", "declaredType=\"Undefined\""));
+    let msg = refused(&edited(
+        "declaredType=\"Density\"",
+        "declaredType=\"Undefined\"",
+    ));
     assert!(
         msg.contains("declaredType \"Undefined\" is not defined"),
         "{msg}"
