@@ -21,13 +21,16 @@ const USAGE: &str = "usage: cargo xtask <fmu | test | demo | bench [ARGS]>
          (and every other FMU of the workspace next to them)
   test   install what is missing, then fmt, clippy, the FMUs, cargo test, cargo doc and pytest
   demo   build the FMUs and run the paper's 4.5 g ramp through both (writes target/demo/)
-  bench  build the FMUs and run bench/run.py ARGS (writes target/bench/)";
+  bench  build the FMUs and run bench/run.py ARGS (writes target/bench/)
+  example NAME [ARGS]
+         build the FMUs and run an example: paper, fit, sweep (examples/NAME.py) or ejection
+         (examples/ejection/run.py); they write target/examples/";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let (task, rest) = match args.as_slice() {
         [task] => (task.as_str(), &[][..]),
-        [task, rest @ ..] if task == "bench" => (task.as_str(), rest),
+        [task, rest @ ..] if task == "bench" || task == "example" => (task.as_str(), rest),
         _ => {
             eprintln!("{USAGE}");
             return ExitCode::from(2);
@@ -38,6 +41,7 @@ fn main() -> ExitCode {
         "test" => tasks::test(&ctx),
         "demo" => tasks::demo(&ctx),
         "bench" => tasks::bench(&ctx, rest),
+        "example" => tasks::example(&ctx, rest),
         "help" | "-h" | "--help" => {
             println!("{USAGE}");
             Ok(())

@@ -120,3 +120,41 @@ pub fn bench(ctx: &Ctx, args: &[String]) -> Result<(), String> {
     timings.print();
     Ok(())
 }
+
+/// The examples `cargo xtask example NAME` knows, and the script each runs.
+const EXAMPLES: &[(&str, &str)] = &[
+    ("paper", "examples/paper.py"),
+    ("fit", "examples/fit.py"),
+    ("sweep", "examples/sweep.py"),
+    ("ejection", "examples/ejection/run.py"),
+];
+
+pub fn example(ctx: &Ctx, args: &[String]) -> Result<(), String> {
+    let names: Vec<&str> = EXAMPLES.iter().map(|(n, _)| *n).collect();
+    let usage = format!("usage: cargo xtask example <{}> [ARGS]", names.join(" | "));
+    let (name, rest) = args.split_first().ok_or_else(|| usage.clone())?;
+    let script = EXAMPLES
+        .iter()
+        .find(|(n, _)| n == name)
+        .map(|(_, s)| ctx.root.join(s))
+        .ok_or_else(|| format!("unknown example `{name}`\n{usage}"))?;
+    let mut timings = Timings::default();
+    let fmus = timings.step("build the FMUs (cargo xtask fmu)", || fmu::build(ctx))?;
+    timings.step(&format!("example {name}"), || {
+        let mut cmd = Command::new(ctx.venv_python());
+        cmd.arg(&script);
+        if name == "ejection" {
+            // The seat and the spine FMUs that `xtask fmu` packaged, rather than its own build.
+            cmd.arg("--fmu-dir").arg(ctx.target.join("fmu"));
+        }
+        run(with_fmus(
+            cmd.args(rest)
+                .env("MPLBACKEND", "Agg")
+                .current_dir(&ctx.root),
+            ctx,
+            &fmus,
+        ))
+    })?;
+    timings.print();
+    Ok(())
+}
