@@ -211,6 +211,23 @@ pub fn ensure_cargo_zigbuild(ctx: &Ctx) -> Result<(), String> {
     ]))
 }
 
+/// The cargo-fuzz version the deserializer fuzz target was run with.
+const CARGO_FUZZ_VERSION: &str = "0.13.2";
+
+pub fn ensure_cargo_fuzz(ctx: &Ctx) -> Result<(), String> {
+    if output(&mut ctx.cargo(["fuzz", "--version"])).is_some() {
+        println!("cargo-fuzz present");
+        return Ok(());
+    }
+    run(&mut ctx.cargo([
+        "install",
+        "cargo-fuzz",
+        "--locked",
+        "--version",
+        CARGO_FUZZ_VERSION,
+    ]))
+}
+
 /// Wall-clock durations of the named steps of a task, printed at its end.
 #[derive(Default)]
 pub struct Timings {

@@ -3,7 +3,10 @@
 use std::process::Command;
 
 use crate::fmu::{self, Fmus};
-use crate::shell::{ensure_cargo_zigbuild, ensure_debian_packages, ensure_venv, run, Ctx, Timings};
+use crate::shell::{
+    ensure_cargo_fuzz, ensure_cargo_zigbuild, ensure_debian_packages, ensure_venv, run, Ctx,
+    Timings,
+};
 
 /// libclang for the `fmi` crate's bindgen (host tests only; the FMUs never need it) and valgrind
 /// for the memory checks.
@@ -60,6 +63,24 @@ fn test_steps(ctx: &Ctx, timings: &mut Timings) -> Result<(), String> {
             &fmus,
         ))
     })?;
+    timings.step(
+        "fuzz the FMU-state deserializer (cargo fuzz, bounded)",
+        || {
+            ensure_cargo_fuzz(ctx)?;
+            // Stable Rust has no sanitizers here (`-s none`); new inputs go to the ignored corpus,
+            // the committed seeds are only read.
+            let shell = ctx.root.join("crates").join("fmu-shell");
+            let corpus = shell.join("fuzz").join("corpus").join("deserialize");
+            std::fs::create_dir_all(&corpus)
+                .map_err(|e| format!("creating {}: {e}", corpus.display()))?;
+            run(ctx
+                .cargo(["fuzz", "run", "-s", "none", "deserialize"])
+                .arg(&corpus)
+                .arg(shell.join("fuzz").join("seeds"))
+                .args(["--", "-runs=200000", "-max_total_time=120"])
+                .current_dir(&shell))
+        },
+    )?;
     timings.step("cargo doc --no-deps --workspace (warnings denied)", || {
         run(ctx
             .cargo(["doc", "--no-deps", "--workspace"])
