@@ -123,10 +123,34 @@ impl Lattice {
         }
     }
 
-    pub fn is_finite(&self) -> bool {
-        [&self.a, &self.s, &self.w, &self.sig]
-            .iter()
-            .all(|x| x.iter().all(|y| y.is_finite()))
+    /// Whether every value is finite (once per communication step, so it must be cheap).
+    pub fn is_finite(&self, kernel: Kernel) -> bool {
+        match kernel {
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2 if std::arch::is_x86_feature_detected!("avx2") => {
+                // SAFETY: the CPU was just checked to support AVX2, the only feature enabled.
+                unsafe { self.is_finite_avx2() }
+            }
+            _ => self.is_finite_portable(),
+        }
+    }
+
+    /// An integer or-fold over the exponent bits without early exit, so that it vectorises.
+    #[inline(always)]
+    fn is_finite_portable(&self) -> bool {
+        const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+        let flags = |x: &[f64]| {
+            x.iter().fold(0u64, |acc, y| {
+                acc | u64::from(y.to_bits() & EXPONENT == EXPONENT)
+            })
+        };
+        (flags(&self.a) | flags(&self.s) | flags(&self.w) | flags(&self.sig)) == 0
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn is_finite_avx2(&self) -> bool {
+        self.is_finite_portable()
     }
 }
 

@@ -362,7 +362,7 @@ impl Rod {
         self.st.time = target;
         self.update_outputs();
 
-        let finite = self.outputs_finite() && (!stepping || self.cur.is_finite());
+        let finite = self.outputs_finite() && (!stepping || self.cur.is_finite(self.kernel));
         if !finite {
             if stepping {
                 std::mem::swap(&mut self.cur, &mut self.backup);

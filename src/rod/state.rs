@@ -205,7 +205,7 @@ impl Rod {
                 *x = r.f64()?;
             }
         }
-        if !(f.iter().all(|x| x.is_finite()) && lat.is_finite()) {
+        if !(f.iter().all(|x| x.is_finite()) && lat.is_finite(super::Kernel::Portable)) {
             return Err(StateError("rod state holds non-finite numbers".into()));
         }
         let grid = Grid::new(&params);
