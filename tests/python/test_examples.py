@@ -136,7 +136,7 @@ def test_paper_stress_maps_mark_the_fmus_peak(paper):
         assert s["peakCompressiveStress_Pa"] <= s["map_min_Pa"] < 0
         assert 0.0 <= s["peakStressPosition_m"] <= spine.LENGTH
         assert 0.0 < s["peakStressTime_s"] <= 0.3
-        # Linear model: the peak scales with the plateau.
+    # Linear model: the peak scales with the plateau.
     a, b = summary["stress"]["4.5g"], summary["stress"]["10g"]
     assert b["peakCompressiveStress_Pa"] / a["peakCompressiveStress_Pa"] == pytest.approx(10 / 4.5)
     for name in ("ramps", "complete", "dlf", "stress_xt", "creep"):
