@@ -4,8 +4,8 @@ use std::process::Command;
 
 use crate::fmu::{self, Fmus};
 use crate::shell::{
-    ensure_cargo_fuzz, ensure_cargo_zigbuild, ensure_debian_packages, ensure_venv, run, Ctx,
-    Timings,
+    ensure_cargo_fuzz, ensure_cargo_zigbuild, ensure_debian_packages, ensure_venv, output, run,
+    Ctx, Timings,
 };
 
 /// libclang for the `fmi` crate's bindgen (host tests only; the FMUs never need it) and valgrind
@@ -63,6 +63,37 @@ fn test_steps(ctx: &Ctx, timings: &mut Timings) -> Result<(), String> {
             &fmus,
         ))
     })?;
+    timings.step(
+        "the random call-sequence driver under valgrind memcheck",
+        || {
+            // The test binary that drives thousands of random call sequences through both C ABIs,
+            // run again under memcheck: no invalid access, no uninitialised value, no leak.
+            let json = output(&mut ctx.cargo([
+                "test",
+                "--test",
+                "fmi_abi_sequences",
+                "--no-run",
+                "--message-format=json",
+            ]))
+            .ok_or("building tests/fmi_abi_sequences.rs failed")?;
+            let exe = json
+                .lines()
+                .filter(|l| l.contains("fmi_abi_sequences"))
+                .find_map(|l| l.split("\"executable\":\"").nth(1))
+                .and_then(|rest| rest.split('"').next())
+                .ok_or("no executable for tests/fmi_abi_sequences.rs in cargo's output")?;
+            run(Command::new("valgrind")
+                .args([
+                    "--tool=memcheck",
+                    "--leak-check=full",
+                    "--errors-for-leak-kinds=definite,indirect",
+                    "--error-exitcode=99",
+                    "-q",
+                ])
+                .arg(exe)
+                .current_dir(&ctx.root))
+        },
+    )?;
     timings.step(
         "fuzz the FMU-state deserializer (cargo fuzz, bounded)",
         || {
