@@ -28,6 +28,16 @@ def _met(ok):
     return "**met**" if ok else "**not met**"
 
 
+def core_step_seconds(results, cells):
+    """CPU seconds per internal step of the core, from fmi_host (thread CPU time, as the numpy
+    peer's) or else from the rod bench's wall-clock figure."""
+    ns = results["host"].get("core_internal_step_ns", {}).get(str(cells))
+    if ns is not None:
+        return ns * 1e-9
+    per_cell = core_ns_per_cell(results, cells)
+    return None if per_cell is None else per_cell * (cells + 1) * 1e-9
+
+
 def core_ns_per_cell(results, cells, material="Maxwell"):
     for r in results["rod"]:
         if r["cells"] == cells and r["material"] == material:
@@ -66,9 +76,8 @@ def headline(results):
                 meas += f"; simulate_fmu {r2:.3f} x"
             out.append((f"fmpy, FMI {v}: spine vs no-op FMU per 1 ms step <= 1.1",
                         meas, _met(r1 <= 1.1 and (r2 is None or r2 <= 1.1))))
-    ns100 = core_ns_per_cell(results, 100)
-    if ns100 is not None:
-        ours = ns100 * 101e-9
+    ours = core_step_seconds(results, 100)
+    if ours is not None:
         np100 = results["numpy_step"]["100"]
         r = np100 / ours
         out.append(("numpy method of characteristics, per internal step at N = 100: ours >= 100 x "
@@ -222,7 +231,9 @@ def render(results, img_prefix=""):
     L.append("")
     L.append("One cell update is one node advanced by one internal step `dt = dx/c`, with both "
              "characteristic pairs, the compression and the peaks. The cost of a simulated second "
-             "is `ns x (N + 1) x N c / L`: it grows as N^2 since `dt` shrinks with `dx`.")
+             "is `ns x (N + 1) x N c / L`: it grows as N^2 since `dt` shrinks with `dx`. This "
+             "bench times wall-clock time, so other work on the machine inflates it; the CPU-time "
+             "figures of the core below (`fmi_host`) are less affected.")
     L.append("")
     L.append("| N | material | portable ns/cell | AVX2 ns/cell | CPU per simulated s |")
     L.append("| ---: | --- | ---: | ---: | ---: |")
@@ -230,6 +241,16 @@ def render(results, img_prefix=""):
         avx2 = "-" if r["avx2"] is None else f"{r['avx2']:.3f}"
         L.append(f"| {r['cells']} | {r['material']} | {r['portable']:.3f} | {avx2} | "
                  f"{_fmt_s(cost_per_sim_second(r))} |")
+    steps = results["host"].get("core_internal_step_ns", {})
+    if steps:
+        L.append("")
+        L.append("The core alone in thread CPU time (`fmi_host`, Maxwell, the kernel chosen at run "
+                 "time):")
+        L.append("")
+        L.append("| N | CPU per internal step | per cell update |")
+        L.append("| ---: | ---: | ---: |")
+        for n, ns in steps.items():
+            L.append(f"| {n} | {_fmt_s(ns * 1e-9)} | {ns / (int(n) + 1):.3f} ns |")
     L.append("")
     L.append(f"![throughput]({img_prefix}bench_throughput.png)")
     L.append("")
@@ -277,16 +298,16 @@ def render(results, img_prefix=""):
              f"{_e(c['fmu_error_exact_ramp'])}).")
     L.append("")
     L.append("numpy method of characteristics, CPU per internal step (both pairs and the peaks, "
-             "vectorised over the nodes) against the core's (ns per cell update x (N + 1)):")
+             "vectorised over the nodes) against the core's (Maxwell, its kernel chosen at run "
+             "time; both in CPU time, the core's from `fmi_host`):")
     L.append("")
     L.append("| N | numpy | ours | ratio |")
     L.append("| ---: | ---: | ---: | ---: |")
     for n, v in results["numpy_step"].items():
-        ns = core_ns_per_cell(results, int(n))
-        if ns is None:
+        ours = core_step_seconds(results, int(n))
+        if ours is None:
             L.append(f"| {n} | {_fmt_s(v)} | - | - |")
         else:
-            ours = ns * (int(n) + 1) * 1e-9
             L.append(f"| {n} | {_fmt_s(v)} | {_fmt_s(ours)} | {v / ours:.0f} |")
     L.append("")
     L.append("## Accuracy per cost")
@@ -327,7 +348,11 @@ def render(results, img_prefix=""):
     L.append("Why the method of lines stalls: the ramp's corners travel along the rod as kinks "
              "(attenuated by the dashpot, not smoothed). The characteristics carry them exactly; a "
              "semi-discrete central scheme disperses them, and its largest error, next to each "
-             "front, falls only like N^(-2/3) instead of N^(-2). The rms error falls faster.")
+             "front, falls only like N^(-2/3) instead of N^(-2). The rms error falls faster. "
+             "LSODA's error grows again beyond N = 400: its stress tolerance is relative to "
+             "rho A L, while the head acceleration comes from the stress of the last element "
+             "divided by its length; a tolerance scaled to that element makes LSODA about 100 "
+             "times slower (80 s at N = 400) for the same error up to N = 400.")
     L.append("")
     L.append("Our outputs between grid times are interpolated linearly in time; next to an input "
              "corner that interpolation is first order in `dt`, so a host that samples at times "

@@ -91,7 +91,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small sizes, few repetitions")
     ap.add_argument("--cap", type=float, default=None,
-                    help="CPU seconds per method-of-lines sweep (default 120, quick 15); the "
+                    help="CPU seconds per method-of-lines sweep (default 180, quick 15); the "
                          "wall-time cap is twice that")
     ap.add_argument("--docs", action="store_true", help="also write docs/benchmarks.md")
     ap.add_argument("--skip-cargo", action="store_true",
@@ -102,7 +102,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     OUT = args.out.resolve()
     quick = args.quick
-    cap = args.cap if args.cap is not None else (15.0 if quick else 120.0)
+    cap = args.cap if args.cap is not None else (15.0 if quick else 180.0)
     OUT.mkdir(parents=True, exist_ok=True)
     started = time.time()
     results = dict(quick=quick, cap=cap, machine_before=machine())

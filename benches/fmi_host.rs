@@ -7,6 +7,8 @@
 //!   no-op FMU (`fmi2SetReal` + `fmi2DoStep` + `fmi2GetReal`, FMI 3.0 likewise through the crate's
 //!   instance), and the PythonFMU-wrapped numpy peer when its FMU is given. The variants run
 //!   interleaved in every repetition, so that the machine's noise hits them alike; medians.
+//! - The core alone per internal step at N = 10, 100, 1000 (thread CPU time, for the comparison
+//!   with the numpy peer, which is timed in CPU time too).
 //! - Real-time factor of the spine FMU (FMI 2.0) at N = 100, 1000, 10000 with a 1 ms step.
 //! - Accuracy per cost: the spine FMU (FMI 2.0, the ramp given exactly through input derivatives,
 //!   its corner on a communication point) at N = 25 ... 3200, head acceleration at
@@ -447,6 +449,37 @@ fn overhead(f: &Fmus, steps: usize, reps: usize, numpy_steps: usize) -> Vec<Over
         .collect()
 }
 
+/// Median CPU ns per internal step of the core alone (one `advance` spanning many internal
+/// steps, as `benches/rod.rs` measures it, but in thread CPU time like everything here), for the
+/// comparison with the numpy peer's internal step.
+fn core_internal_steps(quick: bool) -> Vec<(u32, f64)> {
+    let budget = if quick { 2e5 } else { 4e6 }; // cell updates per sample
+    let reps = if quick { 5 } else { 15 };
+    [10u32, 100, 1000]
+        .iter()
+        .map(|&cells| {
+            let params = RodParams {
+                cells,
+                ..RodParams::default()
+            };
+            let mut rod = Rod::new(params).unwrap();
+            rod.set_input(PLATEAU, 0.0).unwrap();
+            let dt = params.internal_step_size();
+            let steps = (budget / f64::from(cells + 1)).max(100.0).round();
+            rod.advance(dt * steps / 4.0).unwrap();
+            let samples = (0..reps)
+                .map(|_| {
+                    let start = cpu();
+                    rod.advance(black_box(dt * steps)).unwrap();
+                    (cpu() - start) / steps
+                })
+                .collect();
+            black_box(rod.outputs());
+            (cells, median(samples) * 1e9)
+        })
+        .collect()
+}
+
 struct Rtf {
     cells: u32,
     sim_seconds: f64,
@@ -630,6 +663,14 @@ fn main() {
             o.ns_per_step / core
         );
     }
+    let steps_core = core_internal_steps(quick);
+    println!("# Core alone, CPU ns per internal step (median)");
+    for (cells, ns) in &steps_core {
+        println!(
+            "{cells:>7} cells  {ns:10.1} ns per internal step  {:6.3} ns per cell update",
+            ns / f64::from(cells + 1)
+        );
+    }
     let rtf = real_time(&f, quick);
     println!("# Real-time factor, spine FMI 2.0, 1 ms steps (simulated s per CPU s)");
     for r in &rtf {
@@ -654,6 +695,11 @@ fn main() {
     for (i, o) in oh.iter().enumerate() {
         let sep = if i == 0 { "" } else { "," };
         let _ = write!(j, "{sep}\n    \"{}\": {:e}", o.name, o.ns_per_step);
+    }
+    j.push_str("\n  },\n  \"core_internal_step_ns\": {");
+    for (i, (cells, ns)) in steps_core.iter().enumerate() {
+        let sep = if i == 0 { "" } else { "," };
+        let _ = write!(j, "{sep}\n    \"{cells}\": {ns:e}");
     }
     j.push_str("\n  },\n  \"real_time\": [");
     for (i, r) in rtf.iter().enumerate() {

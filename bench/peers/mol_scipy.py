@@ -68,7 +68,10 @@ class MolRod:
         times = np.asarray(times, dtype=float)
         n = self.n
         if atol is None:
-            # Per component: velocities ~ plateau * 0.3 s, stresses ~ rho plateau L.
+            # Per component: velocities ~ plateau * 0.3 s, stresses ~ rho plateau L. (The head
+            # acceleration is -2 sigma_{N-1/2} / (rho dx), so its error bound grows like N; a
+            # stress atol scaled by dx instead keeps it fixed but makes LSODA some 100 x
+            # slower, 80 s at N = 400, for the same error at N <= 400.)
             atol = np.concatenate([np.full(n, rtol * plateau * 0.3),
                                    np.full(n, rtol * self.rho * plateau * self.n * self.dx)])
         jac = self.jac
