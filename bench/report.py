@@ -203,6 +203,11 @@ def render(results, img_prefix=""):
     L = []
     L.append("# Benchmarks" + q)
     L.append("")
+    if img_prefix:
+        L.append("This page is written by `bench/run.py --docs` (a copy of `target/bench/report.md`"
+                 ", which `cargo xtask bench` regenerates); its figures are those of the run "
+                 "below.")
+        L.append("")
     L.append(f"Measured {m['date']} on {m['cpu']} ({m['cores']} cores, shared with other work: "
              f"load average {results['machine_before']['load']} before, {m['load']} after), "
              f"{m['os']}, Linux {m['kernel']}, {m['rustc']}, Python {m['python']}, numpy "
@@ -278,6 +283,21 @@ def render(results, img_prefix=""):
     L.append("| --- | ---: | ---: |")
     for k, v in results["fmpy_loop"].items():
         L.append(f"| {k} | {_fmt_s(v)} | {_fmt_s(results['fmpy_simulate'].get(k))} |")
+    oh = host["overhead_ns_per_step"]
+    fl = results["fmpy_loop"]
+    if "no-op FMI 2.0" in oh and "no-op FMI 2.0" in fl:
+        model = (oh["spine FMI 2.0"] - oh["no-op FMI 2.0"]) * 1e-9
+        L.append("")
+        L.append(f"What bounds the fmpy ratio: the spine's own work per 1 ms step at N = 100 (its "
+                 f"compiled-host cost less the no-op FMU's) is {_fmt_s(model)}, and fmpy's own "
+                 f"loop costs {_fmt_s(fl['no-op FMI 2.0'])} per step (the no-op FMU through it), "
+                 f"so the ratio is about 1 + {_fmt_s(model)} / {_fmt_s(fl['no-op FMI 2.0'])} = "
+                 f"{1 + model / fl['no-op FMI 2.0']:.2f}; 1.1 needs a host loop of at least "
+                 f"{_fmt_s(10 * model)} per step (simulate_fmu's costs "
+                 f"{_fmt_s(results['fmpy_simulate'].get('no-op FMI 2.0'))}). The model's "
+                 "work is the 3.3 internal steps of 101 nodes that a millisecond holds, not FMI "
+                 "overhead (the no-op FMU's whole step costs "
+                 f"{_fmt_s(oh['no-op FMI 2.0'] * 1e-9)} in the compiled host).")
     L.append("")
     L.append("## Peers")
     L.append("")
