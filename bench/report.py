@@ -167,14 +167,22 @@ def plots(results, out_dir):
             if rows:
                 a1.semilogx([r["cells"] for r in rows], [r[kernel] for r in rows], style,
                             color=color, label=f"{material}, {kernel}")
+    steps = results["host"].get("core_internal_step_ns", {})
+    if steps:
+        a1.semilogx([int(n) for n in steps], [v / (int(n) + 1) for n, v in steps.items()], "kd",
+                    label="Maxwell, run-time kernel, CPU time (fmi_host)")
     a1.set_xlabel("cells N")
-    a1.set_ylabel("ns per cell update")
+    a1.set_ylabel("ns per cell update (wall clock unless noted)")
     a1.set_title("Core throughput")
     a1.grid(True, which="both", alpha=0.3)
     a1.legend(fontsize=8)
     rows = [r for r in results["rod"] if r["material"] == "Maxwell"]
     cost = [cost_per_sim_second(r) for r in rows]
-    a2.loglog([r["cells"] for r in rows], cost, "o-", label="core, Maxwell")
+    a2.loglog([r["cells"] for r in rows], cost, "o-", label="core, Maxwell (rod bench)")
+    if steps:
+        a2.loglog([int(n) for n in steps],
+                  [v * 1e-9 * int(n) * WAVE_SPEED / LENGTH for n, v in steps.items()], "kd",
+                  label="core, CPU time (fmi_host)")
     rt = results["host"]["real_time"]
     a2.loglog([r["cells"] for r in rt], [r["cpu_seconds"] / r["sim_seconds"] for r in rt], "s--",
               label="spine FMU, 1 ms steps (fmi crate)")
