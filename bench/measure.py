@@ -59,6 +59,7 @@ class FmpySlave:
             from fmpy.fmi2 import FMU2Slave
             self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=ident,
                                  instanceName="bench")
+            self.instantiated_at = cpu()
             self.fmu.instantiate()
             self.fmu.setupExperiment(startTime=0.0)
             if cells is not None and "cells" in vrs:
@@ -71,6 +72,7 @@ class FmpySlave:
             from fmpy.fmi3 import FMU3Slave
             self.fmu = FMU3Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=ident,
                                  instanceName="bench")
+            self.instantiated_at = cpu()
             self.fmu.instantiate()
             if cells is not None and "cells" in vrs:
                 self.fmu.setInt32([vrs["cells"]], [int(cells)])
@@ -131,9 +133,10 @@ def numpy_held(cells, steps):
     return heads
 
 
-def fmu_exact_ramp(unzipdir, cells, times):
+def fmu_exact_ramp(unzipdir, cells, times, cost=None):
     """Heads of an FMI 2.0 FMU at `times`, fed the exact ramp (input derivatives, the corner on a
-    communication point)."""
+    communication point). With a list `cost`, appends the CPU seconds from instantiation to the
+    end of the run."""
     s = FmpySlave(unzipdir, cells)
     points = sorted(set(float(t) for t in times) | {RISE})
     wanted = {float(t) for t in times}
@@ -150,6 +153,8 @@ def fmu_exact_ramp(unzipdir, cells, times):
         s.set_input_derivative(d)
         if p in wanted:
             out[p] = s.head()
+    if cost is not None:
+        cost.append(cpu() - s.instantiated_at)
     s.close()
     return np.array([out[float(x)] for x in times])
 
@@ -257,6 +262,19 @@ def accuracy_numpy(times, exact, ns, reps=3, cap=120.0):
         rows.append(dict(cells=n, max_error=mx, rms_error=rms, cpu_seconds=median(costs)))
         if spent > cap:
             break
+    return rows
+
+
+def accuracy_fmpy(unzipdir, times, exact, ns, reps=3):
+    """Error and CPU of the spine FMU (FMI 2.0) driven by fmpy from Python, exact ramp."""
+    rows = []
+    for n in ns:
+        costs = []
+        heads = None
+        for _ in range(reps):
+            heads = fmu_exact_ramp(unzipdir, n, times, cost=costs)
+        mx, rms = errors(heads, exact)
+        rows.append(dict(cells=n, max_error=mx, rms_error=rms, cpu_seconds=median(costs)))
     return rows
 
 

@@ -106,20 +106,28 @@ def headline(results):
             if o is None:
                 out.append((name, "ours did not reach it in the N range measured", "**not met**"))
                 continue
+            of = first_reaching(results.get("acc_fmpy", []), target)
+            via = (f" (through fmpy: N = {of['cells']}, {_fmt_s(of['cpu_seconds'])})"
+                   if of else "")
             if m is not None:
                 r = m["cpu_seconds"] / o["cpu_seconds"]
                 out.append((name, f"{method} N = {m['cells']}: {_fmt_s(m['cpu_seconds'])}; ours "
-                            f"N = {o['cells']}: {_fmt_s(o['cpu_seconds'])}: {r:.0f} x",
+                            f"N = {o['cells']}: {_fmt_s(o['cpu_seconds'])}: {r:.0f} x{via}",
                             _met(r >= 100)))
             else:
                 spent = sum(x["cpu_seconds"] for x in mol["rows"])
+                # A run that reaches the target needs a larger N than every run tried, so it
+                # costs more than the largest of them (cost grows with N).
+                largest = max(x["cpu_seconds"] for x in mol["rows"])
                 best = min((x for x in mol["rows"] if x.get("max_error") is not None),
                            key=lambda x: x["max_error"], default=None)
                 bt = (f"; its best: {_e(best['max_error'])} at N = {best['cells']}"
                       if best else "")
-                r = spent / o["cpu_seconds"]
-                out.append((name, f"not reached within the cap ({_fmt_s(spent)} CPU spent{bt}); "
-                            f"ours N = {o['cells']}: {_fmt_s(o['cpu_seconds'])}: > {r:.0f} x",
+                r = largest / o["cpu_seconds"]
+                out.append((name, f"not reached within the cap (N up to "
+                            f"{mol['rows'][-1]['cells']}, {_fmt_s(spent)} CPU in all, the largest "
+                            f"run {_fmt_s(largest)}{bt}); ours N = {o['cells']}: "
+                            f"{_fmt_s(o['cpu_seconds'])}: > {r:.0f} x{via}",
                             _met(r >= 100) + " (lower bound)"))
     return out
 
@@ -132,6 +140,7 @@ def plots(results, out_dir):
     out_dir = Path(out_dir)
     fig, ax = plt.subplots(figsize=(8, 5.5))
     series = [("ours: spine FMU, compiled host loop", results["host"]["accuracy"], "o-", "C0"),
+              ("ours: spine FMU through fmpy", results.get("acc_fmpy", []), "o:", "C4"),
               ("numpy method of characteristics", results["acc_numpy"], "s--", "C1")]
     for method, color in (("BDF", "C2"), ("LSODA", "C3")):
         mol = results.get(f"acc_mol_{method}")
@@ -345,7 +354,8 @@ def render(results, img_prefix=""):
              "times of every N divisible by 25) against the exact solution "
              "(`examples/exact_reference`, the reflection expansion of `tests/common/exact.rs`). "
              "The FMU gets the ramp exactly (FMI 2.0 input derivatives, its corner on a "
-             "communication point); its CPU counts from `fmi2Instantiate` to the last step (not "
+             "communication point), from the compiled host and from fmpy; its CPU counts from "
+             "`fmi2Instantiate` to the last step (not "
              "unpacking the archive and loading the library, which a sweep does once). The method of lines restarts at the ramp's corner and gets "
              "the exact constant Jacobian (sparse for BDF, dense for LSODA), rtol 1e-10, per-"
              f"component atol scaled likewise; each solver's sweep doubles N from 25 and stops at "
@@ -357,6 +367,9 @@ def render(results, img_prefix=""):
     L.append("| --- | ---: | ---: | ---: | ---: |")
     for r in host["accuracy"]:
         L.append(f"| ours (FMU, fmi crate) | {r['cells']} | {_e(r['max_error'])} | "
+                 f"{_e(r['rms_error'])} | {_fmt_s(r['cpu_seconds'])} |")
+    for r in results.get("acc_fmpy", []):
+        L.append(f"| ours (FMU, fmpy) | {r['cells']} | {_e(r['max_error'])} | "
                  f"{_e(r['rms_error'])} | {_fmt_s(r['cpu_seconds'])} |")
     for r in results["acc_numpy"]:
         L.append(f"| numpy MOC | {r['cells']} | {_e(r['max_error'])} | {_e(r['rms_error'])} | "

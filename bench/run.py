@@ -174,6 +174,9 @@ def main(argv=None):
     log("numpy: accuracy per cost")
     results["acc_numpy"] = measure.accuracy_numpy(times, exact, ns, reps=1 if quick else 3,
                                                   cap=cap)
+    log("spine FMU through fmpy: accuracy per cost")
+    results["acc_fmpy"] = measure.accuracy_fmpy(dirs["spine FMI 2.0"], times, exact, ns,
+                                                reps=1 if quick else 5)
     mol_ns = [25 * 2 ** k for k in range(16)]
     for method in ("BDF", "LSODA"):
         log(f"method of lines, {method}: accuracy per cost (cap {cap:.0f} s CPU)")
