@@ -127,9 +127,13 @@ def main(argv=None):
         rod_txt.write_text(cargo(["bench", "--bench", "rod", *quick_flag], capture=True))
         env = dict(os.environ,
                    BENCH_SPINE_FMU2=str(spine["2.0"]), BENCH_SPINE_FMU3=str(spine["3.0"]),
-                   BENCH_NOOP_FMU2=str(noop["2.0"]), BENCH_NOOP_FMU3=str(noop["3.0"]),
-                   BENCH_NUMPY_FMU2=str(numpy_fmu), BENCH_LIBPYTHON=str(fmus.libpython()),
-                   PYTHONPATH=os.pathsep.join(p for p in sys.path if "site-packages" in p))
+                   BENCH_NOOP_FMU2=str(noop["2.0"]), BENCH_NOOP_FMU3=str(noop["3.0"]))
+        try:
+            # The compiled host embeds this interpreter for the PythonFMU peer.
+            env.update(BENCH_NUMPY_FMU2=str(numpy_fmu), BENCH_LIBPYTHON=str(fmus.libpython()),
+                       PYTHONPATH=os.pathsep.join(p for p in sys.path if "site-packages" in p))
+        except FileNotFoundError as e:
+            log(f"no PythonFMU peer in the compiled host loop: {e}")
         host_args = ["--json", str(host_json)] + (["--quick"] if quick else [])
         cargo(["bench", "--bench", "fmi_host", "--", *host_args], env=env)
     commands += ["cargo run --release --example exact_reference > target/bench/exact_ramp.csv",
