@@ -90,11 +90,16 @@ fn archives_have_the_standard_layout() {
                 path.display()
             );
         }
-        assert_eq!(
-            file(&entries, "documentation/index.html"),
-            repo_file("fmu-doc/index.html")
-        );
-        assert_eq!(file(&entries, license), repo_file("LICENSE"));
+        for (inside, source) in [
+            ("documentation/index.html", "fmu-doc/index.html"),
+            (license, "LICENSE"),
+        ] {
+            assert!(
+                file(&entries, inside) == repo_file(source).as_slice(),
+                "{inside} in {} differs from {source} (a stale FMU? cargo xtask fmu rebuilds it)",
+                path.display()
+            );
+        }
     }
 }
 
@@ -325,4 +330,68 @@ fn the_binary_exports_every_function_of_both_headers() {
         })
         .collect();
     assert!(extra.is_empty(), "unexpected exports: {extra:?}");
+}
+
+/// Names of the model variables of a model description (the elements inside ModelVariables).
+fn variable_names(xml: &str) -> Vec<String> {
+    let start = xml.find("<ModelVariables>").expect("<ModelVariables>");
+    let end = xml.find("</ModelVariables>").expect("</ModelVariables>");
+    let mut names = Vec::new();
+    for element in xml[start..end].split('<').skip(1) {
+        if element.starts_with('/') || element.starts_with('!') {
+            continue;
+        }
+        let kind = element.split_whitespace().next().unwrap_or("");
+        if kind.starts_with("Dimension") || kind.starts_with("Item") {
+            continue;
+        }
+        if let Some(at) = element.find(" name=\"") {
+            let rest = &element[at + 7..];
+            names.push(rest[..rest.find('"').unwrap()].to_owned());
+        }
+    }
+    names
+}
+
+/// Whether `word` occurs in `text` with no identifier character on either side.
+fn names_word(text: &str, word: &str) -> bool {
+    let ident = |c: Option<char>| c.is_some_and(|c| c.is_ascii_alphanumeric() || c == '_');
+    text.match_indices(word).any(|(at, _)| {
+        !ident(text[..at].chars().next_back()) && !ident(text[at + word.len()..].chars().next())
+    })
+}
+
+/// The documentation shipped in an FMU names every variable of its model description, so that
+/// a variable added to the description without its documentation fails here.
+#[test]
+fn documentation_names_every_variable() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut dirs = vec![root.to_path_buf()];
+    if let Ok(entries) = std::fs::read_dir(root.join("fmus")) {
+        dirs.extend(entries.filter_map(|e| e.ok().map(|e| e.path())));
+    }
+    let mut checked = 0;
+    for dir in dirs {
+        let (md, doc) = (
+            dir.join("modelDescription.xml"),
+            dir.join("fmu-doc/index.html"),
+        );
+        if !md.is_file() || !doc.is_file() {
+            continue;
+        }
+        let xml = std::fs::read_to_string(&md).unwrap();
+        let html = std::fs::read_to_string(&doc).unwrap();
+        let names = variable_names(&xml);
+        assert!(!names.is_empty(), "{}: no variables", md.display());
+        let undocumented: Vec<&String> = names.iter().filter(|n| !names_word(&html, n)).collect();
+        assert!(
+            undocumented.is_empty(),
+            "{} does not name {undocumented:?}",
+            doc.display()
+        );
+        checked += 1;
+    }
+    assert!(checked >= 1, "the spine's documentation was not found");
+    assert!(names_word("<td>hipForce</td>", "hipForce"));
+    assert!(!names_word("peakHeadAcceleration", "headAcceleration"));
 }
