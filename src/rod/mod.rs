@@ -66,6 +66,7 @@ pub use params::{Material, ParamError, RodParams, CELLS_MAX, CELLS_MIN};
 pub use state::StateError;
 
 use kernel::{Coeffs, Lattice};
+use std::collections::VecDeque;
 use std::fmt;
 
 /// Number of stress stations along the rod: `x = 0, L/10, ..., L`.
@@ -231,8 +232,22 @@ pub struct Rod {
     /// The lattice at the start of the current communication step, for a rollback.
     backup: Lattice,
     st: Scalars,
+    /// Recent corners of the input, for the kink correction of the head acceleration.
+    kinks: VecDeque<Kink>,
     outputs: Outputs,
     rates: Outputs,
+}
+
+/// Most input corners remembered for the kink correction: enough for the few corners of a ramp
+/// or a pulse, bounded so that the per-step work stays small.
+const KINKS: usize = 64;
+
+/// A corner of the input at time `t`: a jump of the value and a change of the slope.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Kink {
+    pub t: f64,
+    pub jump: f64,
+    pub slope: f64,
 }
 
 impl Rod {
@@ -247,6 +262,7 @@ impl Rod {
             cur: Lattice::at_rest(grid.nodes),
             backup: Lattice::at_rest(grid.nodes),
             st: Scalars::REST,
+            kinks: VecDeque::with_capacity(KINKS),
             outputs: Outputs::default(),
             rates: Outputs::default(),
         };
@@ -286,6 +302,7 @@ impl Rod {
     pub fn reset(&mut self) {
         self.cur.fill_rest();
         self.st = Scalars::REST;
+        self.kinks.clear();
         self.update_outputs();
     }
 
@@ -318,6 +335,7 @@ impl Rod {
             )));
         }
         let (_, theta) = self.position(self.st.time);
+        self.record_kink(theta, value, derivative);
         // A segment that starts on a grid time starts exactly there, so that steps that are multiples of dt give bit-identical grid values
         // whatever their lengths.
         (self.st.seg_t0, self.st.seg_dv0) = if theta == 0.0 {
@@ -421,8 +439,89 @@ impl Rod {
         self.grid = other.grid;
         self.cur.copy_from(&other.cur);
         self.st = other.st;
+        self.kinks.clear();
+        self.kinks.extend(other.kinks.iter().copied());
         self.outputs = other.outputs;
         self.rates = other.rates;
+    }
+
+    /// Remembers the corner that a new input makes with the continuation of the old one, when it
+    /// is large enough to show in the head acceleration between grid times.
+    fn record_kink(&mut self, theta: f64, value: f64, derivative: f64) {
+        let t = if theta == 0.0 {
+            self.grid_time()
+        } else {
+            self.st.time
+        };
+        let mut jump = value - self.st.input_at(self.st.time);
+        let mut slope = derivative - self.st.slope;
+        // Hosts often set the value and then its derivative at the same communication point:
+        // both changes make one corner.
+        if let Some(last) = self.kinks.back() {
+            if last.t == t {
+                jump += last.jump;
+                slope += last.slope;
+                self.kinks.pop_back();
+            }
+        }
+        let scale = value.abs().max(self.st.input_at(self.st.time).abs());
+        if jump.abs() + slope.abs() * self.grid.dt <= 1e-12 * scale {
+            return;
+        }
+        if self.kinks.len() == KINKS {
+            self.kinks.pop_front();
+        }
+        self.kinks.push_back(Kink { t, jump, slope });
+    }
+
+    /// The head acceleration between grid times is interpolated linearly, which would cut the
+    /// corners of the exact solution: a corner of the input reaches the head after
+    /// `(2k + 1) L / c` with the weight `2 (-1)^k exp(-alpha (2k + 1) L / c)` (the telegraph
+    /// kernel's wave front, `alpha = E mu / 2`), a jump `J` and a slope change `dS` of the input
+    /// becoming a jump `w J` and a slope change `w (dS + J alpha^2 (2k+1) L / (2c))`. When such an
+    /// arrival falls inside the current grid interval, the interpolant is corrected by the exact
+    /// difference between a kinked and a straight line. Returns the corrections of the value and
+    /// of its rate at the communication time.
+    fn kink_correction(&self, theta: f64) -> (f64, f64) {
+        if theta == 0.0 || self.kinks.is_empty() {
+            return (0.0, 0.0);
+        }
+        let dt = self.grid.dt;
+        let (tm, tn) = (self.grid_time(), self.grid.grid_time(self.st.step + 1));
+        let t = self.st.time;
+        let tau = self.params.wave_travel_time();
+        let alpha = 0.5 * self.params.youngs_modulus * self.params.fluidity();
+        let eps = SNAP * dt;
+        let (mut value, mut rate) = (0.0, 0.0);
+        for k in &self.kinks {
+            // The first arrival at or after tm. One exactly at tm counts: the grid value there is
+            // the left limit of a jump (the lattice carries a front at its old value), so the
+            // interval after it still needs the jump.
+            let r = (tm - eps - k.t) / tau;
+            let mut j = if r <= 1.0 {
+                0.0
+            } else {
+                ((r - 1.0) * 0.5).ceil()
+            };
+            let mut ta = k.t + (2.0 * j + 1.0) * tau;
+            if ta < tm - eps {
+                j += 1.0;
+                ta = k.t + (2.0 * j + 1.0) * tau;
+            }
+            if ta >= tn - eps {
+                continue;
+            }
+            let delay = (2.0 * j + 1.0) * tau;
+            let sign = if j % 2.0 == 0.0 { 2.0 } else { -2.0 };
+            let w = sign * (-alpha * delay).exp();
+            let jump = w * k.jump;
+            let slope = w * (k.slope + k.jump * alpha * alpha * delay * 0.5);
+            let after = t > ta;
+            let h = if after { 1.0 } else { 0.0 };
+            value += jump * (h - theta) + slope * ((t - ta).max(0.0) - theta * (tn - ta));
+            rate += -jump / dt + slope * (h - (tn - ta) / dt);
+        }
+        (value, rate)
     }
 
     /// Grid index of the last grid time at or before `t`, and the fraction of a step beyond it
@@ -573,8 +672,9 @@ impl Rod {
         let rate = |g: f64, p: f64| (p - g) * inv_dt;
         let mut out = Outputs::default();
         let mut rates = Outputs::default();
-        out.head_acceleration = lerp(grid.head_acceleration, prov.head_acceleration);
-        rates.head_acceleration = rate(grid.head_acceleration, prov.head_acceleration);
+        let (kink, kink_rate) = self.kink_correction(theta);
+        out.head_acceleration = lerp(grid.head_acceleration, prov.head_acceleration) + kink;
+        rates.head_acceleration = rate(grid.head_acceleration, prov.head_acceleration) + kink_rate;
         out.head_velocity = lerp(grid.head_velocity, prov.head_velocity);
         rates.head_velocity = rate(grid.head_velocity, prov.head_velocity);
         out.compression = lerp(grid.compression, prov.compression);

@@ -1,12 +1,13 @@
 //! The rod's state as bytes, for FMU states that outlive the process.
 //!
-//! Layout (little endian): the parameters, the scalar state, the outputs and their rates, then the
-//! four nodal arrays. The caller (the FMU instance) adds a version and a checksum around it; here
+//! Layout (little endian): the parameters, the scalar state, the outputs and their rates, the
+//! four nodal arrays, then the remembered input corners (a count, then `t`, jump, slope each). The caller (the FMU instance) adds a version and a checksum around it; here
 //! every read is bounds-checked and every decoded value is validated before anything is changed,
 //! so a truncated or foreign byte string leaves the rod untouched.
 
 use super::kernel::Lattice;
-use super::{Grid, Material, Outputs, Peaks, Rod, RodParams, Scalars, STATIONS};
+use super::{Grid, Kink, Material, Outputs, Peaks, Rod, RodParams, Scalars, KINKS, STATIONS};
+use std::collections::VecDeque;
 use std::fmt;
 
 /// A byte string that is not a state of this rod.
@@ -120,6 +121,12 @@ impl Rod {
                 put_f64(out, x);
             }
         }
+        out.extend_from_slice(&(self.kinks.len() as u64).to_le_bytes());
+        for k in &self.kinks {
+            for x in [k.t, k.jump, k.slope] {
+                put_f64(out, x);
+            }
+        }
     }
 
     /// Replaces the state with one encoded by [`Rod::encode_state`] of a rod with the same fixed
@@ -164,7 +171,19 @@ impl Rod {
         params
             .validate()
             .map_err(|e| StateError(format!("rod state has invalid parameters: {e}")))?;
-        let expected = encoded_len(self.grid.nodes);
+        let fixed = encoded_len(self.grid.nodes);
+        let kinks = bytes
+            .get(fixed..fixed + 8)
+            .and_then(|b| <[u8; 8]>::try_from(b).ok())
+            .map(u64::from_le_bytes)
+            .unwrap_or(u64::MAX);
+        if kinks > KINKS as u64 {
+            return Err(StateError(format!(
+                "rod state is {} bytes long or holds more than {KINKS} input corners",
+                bytes.len()
+            )));
+        }
+        let expected = fixed + 8 + 24 * kinks as usize;
         if bytes.len() != expected {
             return Err(StateError(format!(
                 "rod state has {} bytes, expected {expected}",
@@ -205,6 +224,21 @@ impl Rod {
                 *x = r.f64()?;
             }
         }
+        let _count = r.u64()?;
+        let mut corners = VecDeque::with_capacity(KINKS);
+        for _ in 0..kinks {
+            let k = Kink {
+                t: r.f64()?,
+                jump: r.f64()?,
+                slope: r.f64()?,
+            };
+            if !(k.t.is_finite() && k.jump.is_finite() && k.slope.is_finite()) {
+                return Err(StateError(
+                    "rod state holds non-finite input corners".into(),
+                ));
+            }
+            corners.push_back(k);
+        }
         if !(f.iter().all(|x| x.is_finite()) && lat.is_finite(super::Kernel::Portable)) {
             return Err(StateError("rod state holds non-finite numbers".into()));
         }
@@ -220,6 +254,7 @@ impl Rod {
         self.grid = grid;
         self.cur = lat;
         self.st = st;
+        self.kinks = corners;
         self.outputs = outputs;
         self.rates = rates;
         Ok(())
