@@ -592,12 +592,11 @@ fn assert_same(label: &str, t: f64, fmu: &Sample, core: &Sample) {
 /// gives the values of the core stepped on its grid, to 1e-12 of the plateau, and the head
 /// acceleration of the exact Maxwell solution to 1e-5 of the plateau (N = 100).
 ///
-/// One exception, inherent in outputs interpolated linearly between grid times: within one
-/// internal step of the arrival at the head of a corner of the input (at `(2n+1) L/c` after each
-/// corner) the exact head acceleration has a kink between two grid times, which a straight line
-/// cannot follow. There the error is bounded by the slope change instead: the head's slope jumps
-/// by at most twice the input's (`2 A / rise`), and a line through a kink misses it by at most a
-/// quarter of the jump times the interval.
+/// That holds next to the arrivals at the head of the input's corners too (at `(2n+1) L/c` after
+/// each corner), where the exact head acceleration has a kink between two grid times: the FMU
+/// corrects its interpolation there. Those points are counted separately to show they are
+/// covered (a plain straight line would miss them by up to a quarter of the slope jump `2 A /
+/// rise` times the internal step, about 1.5e-3 of the plateau).
 #[test]
 fn fmi2_random_steps_with_input_derivatives_equal_the_core_and_the_exact_solution() {
     let g = PiecewiseLinear::ramp(PLATEAU, RISE);
@@ -610,7 +609,6 @@ fn fmi2_random_steps_with_input_derivatives_equal_the_core_and_the_exact_solutio
             [0.0, RISE].iter().any(|c| (t - c - arrival).abs() < h)
         })
     };
-    let kink_bound = 0.25 * (2.0 * PLATEAU / RISE) * h + 1e-5 * PLATEAU;
     let (mut worst_smooth, mut worst_kink): (f64, f64) = (0.0, 0.0);
     let mut kink_points = 0;
     for seed in [1, 2, 3] {
@@ -650,8 +648,9 @@ fn fmi2_random_steps_with_input_derivatives_equal_the_core_and_the_exact_solutio
         "head acceleration off the exact solution by {:.3e} of the plateau",
         worst_smooth / PLATEAU
     );
+    assert!(kink_points > 0, "no communication point next to a kink");
     assert!(
-        worst_kink <= kink_bound,
+        worst_kink <= 1e-5 * PLATEAU,
         "head acceleration off the exact solution by {:.3e} of the plateau next to a kink",
         worst_kink / PLATEAU
     );
