@@ -52,7 +52,10 @@
 //! always sits on the grid: [`Rod::advance`] takes every grid time up to `t + h`. Outputs at a
 //! time between grid times are interpolated linearly in time between the last grid time and a
 //! provisional next one, computed only at the nodes the outputs need and never committed. So any
-//! sequence of communication steps gives the same grid values for the same input function.
+//! sequence of communication steps gives the same grid values for the same input function. The
+//! head acceleration's interpolation is corrected where a remembered corner of the input reaches
+//! the head inside the interval (see `Rod::kink_correction`), since a straight line cannot follow
+//! the exact solution's kink there.
 //!
 //! Stress outputs at the stations `x = j L / 10` are interpolated linearly in `x` between the two
 //! nearest nodes when the station is not a node (when `N` is not a multiple of 10).
