@@ -109,28 +109,41 @@ def extract(fmu_path, into):
     return fmpy_extract(str(fmu_path), unzipdir=str(into / name))
 
 
-def held_loop(slave, steps, t0=0.0):
-    """`steps` host steps of 1 ms with the ramp held at each communication point; heads."""
+def held_loop(slave, steps, t0=0.0, h=H):
+    """`steps` host steps of `h` (1 ms) with the ramp held at each communication point; heads."""
     heads = np.empty(steps)
     t = t0
     for k in range(steps):
         slave.set_input(ramp(t)[0])
-        slave.step(H)
-        t += H
+        slave.step(h)
+        t += h
         heads[k] = slave.head()
     return heads
 
 
-def numpy_held(cells, steps):
+def numpy_held(cells, steps, h=H):
     """The numpy peer in the same host loop as held_loop."""
     rod = NumpyRod(cells)
     heads = np.empty(steps)
     t = 0.0
     for k in range(steps):
         rod.set_input(ramp(t)[0])
-        heads[k] = rod.advance(H)
-        t += H
+        heads[k] = rod.advance(h)
+        t += h
     return heads
+
+
+def grid_step(cells):
+    """The internal step of the rod with `cells` cells (paper constants)."""
+    return NumpyRod(cells).dt
+
+
+# The spine FMU corrects its head acceleration between grid times for input corners that reach
+# the head inside a grid interval (src/rod); the peers, written as a Python engineer would, just
+# interpolate. So their answers are compared on the grid: communication steps of 3 internal
+# steps (0.9 ms at N = 100), every communication point a grid time, where both give the grid
+# values of the same scheme. The timed loops then use 1 ms steps.
+GRID_STEPS_PER_CHECK_STEP = 3
 
 
 def fmu_exact_ramp(unzipdir, cells, times, cost=None):
@@ -166,14 +179,16 @@ def check_same_answers(spine2_dir, numpy_fmu_dir, times, exact, cells=100, steps
     """Each peer's answer against the spine FMU's before anything is timed. Returns a dict of
     the differences (fractions of the plateau); raises AssertionError when one disagrees."""
     res = {}
+    h = GRID_STEPS_PER_CHECK_STEP * grid_step(cells)
     s = FmpySlave(spine2_dir, cells)
-    ours = held_loop(s, steps)
+    ours = held_loop(s, steps, h=h)
     s.close()
     # The numpy method of characteristics is the same scheme: the same answer to round-off.
-    res["numpy_vs_fmu_held"] = float(np.max(np.abs(numpy_held(cells, steps) - ours)) / PLATEAU)
+    res["numpy_vs_fmu_held"] = float(
+        np.max(np.abs(numpy_held(cells, steps, h=h) - ours)) / PLATEAU)
     if numpy_fmu_dir is not None:
         p = FmpySlave(numpy_fmu_dir, cells)
-        theirs = held_loop(p, steps)
+        theirs = held_loop(p, steps, h=h)
         p.close()
         res["pythonfmu_vs_fmu_held"] = float(np.max(np.abs(theirs - ours)) / PLATEAU)
     ours_exact = fmu_exact_ramp(spine2_dir, cells, times)

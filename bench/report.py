@@ -319,8 +319,8 @@ def render(results, img_prefix=""):
     L.append("## Peers")
     L.append("")
     c = results["checks"]
-    L.append("Same answer first (fractions of the plateau, N = 100, 300 steps of 1 ms with the "
-             "ramp held, unless noted):")
+    L.append("Same answer first (fractions of the plateau, N = 100, 300 communication steps of "
+             "3 internal steps with the ramp held, unless noted):")
     L.append("")
     L.append(f"- numpy method of characteristics against the spine FMU (fmpy): "
              f"{_e(c['numpy_vs_fmu_held'])}; with the exact ramp at t = j tau/25: "
@@ -395,10 +395,15 @@ def render(results, img_prefix=""):
              "divided by its length; a tolerance scaled to that element makes LSODA about 100 "
              "times slower (80 s at N = 400) for the same error up to N = 400.")
     L.append("")
-    L.append("Our outputs between grid times are interpolated linearly in time; next to an input "
-             "corner that interpolation is first order in `dt`, so a host that samples at times "
-             "off the grid sees larger errors right behind the fronts than the grid-time figures "
-             "above.")
+    rows_1ms = [r for r in host["accuracy"] if r.get("max_error_1ms") is not None]
+    if rows_1ms:
+        L.append("Between grid times the FMU interpolates its head acceleration in time, "
+                 "corrected for the input corners that reach the head inside the grid interval "
+                 "(src/rod). Its largest error at the 1 ms communication points t = k ms (the "
+                 "same runs with communication points there, off the grid for most N): "
+                 + ", ".join(f"N = {r['cells']}: {_e(r['max_error_1ms'])}" for r in rows_1ms)
+                 + ". The peers' answers are compared with the FMU's on the grid (communication "
+                 "steps of 3 internal steps), where that correction does not apply.")
     L.append("")
     L.append("## Real time (spine FMU, FMI 2.0, compiled host loop, 1 ms steps)")
     L.append("")

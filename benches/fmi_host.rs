@@ -520,12 +520,13 @@ struct Accuracy {
     max_error: f64,
     rms_error: f64,
     cpu_seconds: f64,
+    /// Max error at the communication points `t = k ms` (between grid times for most N).
+    max_error_1ms: f64,
 }
 
-/// The evaluation times `t_j = j tau / 25` and the exact head accelerations there.
-fn reference() -> (Vec<f64>, Vec<f64>) {
+/// The evaluation times `t_j = j spacing <= 0.3 s` and the exact head accelerations there.
+fn reference_at(spacing: f64) -> (Vec<f64>, Vec<f64>) {
     let p = RodParams::default();
-    let spacing = p.wave_travel_time() / 25.0;
     let count = (0.3 / spacing * (1.0 + 1e-12)).floor() as u64;
     let g = exact::PiecewiseLinear::ramp(PLATEAU, RISE);
     let times: Vec<f64> = (1..=count).map(|j| j as f64 * spacing).collect();
@@ -580,8 +581,19 @@ fn accuracy_run(path: &Path, cells: u32, times: &[f64]) -> (Vec<f64>, f64) {
     (heads, cpu() - start)
 }
 
+/// Max error over `times` of one run, in fractions of the plateau.
+fn worst_error(heads: &[f64], exact: &[f64]) -> f64 {
+    assert_eq!(heads.len(), exact.len(), "a head value at every time");
+    heads
+        .iter()
+        .zip(exact)
+        .map(|(h, e)| (h - e).abs() / PLATEAU)
+        .fold(0.0, f64::max)
+}
+
 fn accuracy(f: &Fmus, quick: bool) -> Vec<Accuracy> {
-    let (times, exact) = reference();
+    let (times, exact) = reference_at(RodParams::default().wave_travel_time() / 25.0);
+    let (times_1ms, exact_1ms) = reference_at(H);
     let ns: &[u32] = if quick {
         &[25, 50, 100, 200]
     } else {
@@ -605,11 +617,13 @@ fn accuracy(f: &Fmus, quick: bool) -> Vec<Accuracy> {
                 .collect();
             let max_error = errs.iter().cloned().fold(0.0, f64::max);
             let rms_error = (errs.iter().map(|e| e * e).sum::<f64>() / errs.len() as f64).sqrt();
+            let (heads_1ms, _) = accuracy_run(&f.spine2, cells, &times_1ms);
             Accuracy {
                 cells,
                 max_error,
                 rms_error,
                 cpu_seconds: median(cost),
+                max_error_1ms: worst_error(&heads_1ms, &exact_1ms),
             }
         })
         .collect()
@@ -686,8 +700,9 @@ fn main() {
     println!("# Accuracy per cost, spine FMI 2.0, exact ramp input, t = j tau/25 <= 0.3 s");
     for a in &acc {
         println!(
-            "{:>7} cells  max error {:9.3e}  rms {:9.3e} of the plateau  CPU {:9.6} s",
-            a.cells, a.max_error, a.rms_error, a.cpu_seconds
+            "{:>7} cells  max error {:9.3e}  rms {:9.3e} of the plateau  CPU {:9.6} s  \
+             (at 1 ms points: max {:9.3e})",
+            a.cells, a.max_error, a.rms_error, a.cpu_seconds, a.max_error_1ms
         );
     }
 
@@ -715,8 +730,8 @@ fn main() {
         let sep = if i == 0 { "" } else { "," };
         let _ = write!(
             j,
-            "{sep}\n    {{\"cells\": {}, \"max_error\": {:e}, \"rms_error\": {:e}, \"cpu_seconds\": {:e}}}",
-            a.cells, a.max_error, a.rms_error, a.cpu_seconds
+            "{sep}\n    {{\"cells\": {}, \"max_error\": {:e}, \"rms_error\": {:e}, \"cpu_seconds\": {:e}, \"max_error_1ms\": {:e}}}",
+            a.cells, a.max_error, a.rms_error, a.cpu_seconds, a.max_error_1ms
         );
     }
     let _ = write!(

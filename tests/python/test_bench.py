@@ -63,22 +63,26 @@ def test_noop_fmu_holds_the_input_over_a_step(unzipped, version):
 
 @pytest.mark.parametrize("version", ["2.0", "3.0"])
 def test_numpy_method_of_characteristics_gives_the_fmus_answer(unzipped, version):
+    # On the grid (communication points at grid times), where the FMU's between-grid kink
+    # correction does not apply: the same scheme gives the same values.
     cells, steps = 40, 120
+    h = measure.GRID_STEPS_PER_CHECK_STEP * measure.grid_step(cells)
     s = measure.FmpySlave(unzipped["spine2" if version == "2.0" else "spine3"], cells)
-    ours = measure.held_loop(s, steps)
+    ours = measure.held_loop(s, steps, h=h)
     s.close()
-    theirs = measure.numpy_held(cells, steps)
+    theirs = measure.numpy_held(cells, steps, h=h)
     assert np.max(np.abs(ours)) > 0.5 * PLATEAU, "the response reached the head"
     assert np.max(np.abs(theirs - ours)) <= 1e-9 * PLATEAU
 
 
 def test_pythonfmu_peer_gives_the_fmus_answer(unzipped):
     cells, steps = 40, 80
+    h = measure.GRID_STEPS_PER_CHECK_STEP * measure.grid_step(cells)
     s = measure.FmpySlave(unzipped["spine2"], cells)
-    ours = measure.held_loop(s, steps)
+    ours = measure.held_loop(s, steps, h=h)
     s.close()
     p = measure.FmpySlave(unzipped["numpy2"], cells)
-    theirs = measure.held_loop(p, steps)
+    theirs = measure.held_loop(p, steps, h=h)
     p.close()
     assert np.max(np.abs(ours)) > 0.5 * PLATEAU
     assert np.max(np.abs(theirs - ours)) <= 1e-9 * PLATEAU
