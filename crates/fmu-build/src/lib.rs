@@ -261,6 +261,40 @@ impl Description {
     }
 }
 
+/// The whole build script of an FMU package: reads the package's FMI 3.0
+/// `modelDescription.xml` (the one source of truth), refuses it when it is inconsistent, and
+/// writes to `$OUT_DIR` the Rust tables (`model_description.rs`: variable table, value
+/// references, start values, instantiation token) and both versions' descriptions
+/// (`fmi3/modelDescription.xml` as is, `fmi2/modelDescription.xml` derived) for whoever packages
+/// the FMU. A problem fails the build through `cargo::error`, with the message shown as the error.
+pub fn build_script() {
+    if let Err(e) = write_build_outputs() {
+        println!("cargo::error={e}");
+    }
+}
+
+fn write_build_outputs() -> Result<(), String> {
+    println!("cargo::rerun-if-changed=modelDescription.xml");
+    println!("cargo::rerun-if-changed=build.rs");
+    let xml = std::fs::read_to_string("modelDescription.xml")
+        .map_err(|e| format!("cannot read modelDescription.xml: {e}"))?;
+    let tables = rust_tables(&xml).map_err(|e| e.to_string())?;
+    let fmi2 = fmi2_description(&xml).map_err(|e| e.to_string())?;
+    let out =
+        std::path::PathBuf::from(std::env::var("OUT_DIR").map_err(|e| format!("OUT_DIR: {e}"))?);
+    let write = |rel: &str, text: &str| -> Result<(), String> {
+        let path = out.join(rel);
+        if let Some(dir) = path.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
+    };
+    write("model_description.rs", &tables)?;
+    write("fmi3/modelDescription.xml", &xml)?;
+    write("fmi2/modelDescription.xml", &fmi2)?;
+    Ok(())
+}
+
 /// The instantiation token of an FMI 3.0 description: a hash of its content, formatted as a GUID.
 pub fn instantiation_token(xml: &str) -> String {
     let normalized = blank_token(xml);
