@@ -251,6 +251,38 @@ pub(crate) struct Kink {
     pub t: f64,
     pub jump: f64,
     pub slope: f64,
+    /// Cached: the arrival at the head that is next due, `t + (2 j + 1) L / c`, and its `j`
+    /// (derived from `t`, advanced only when the grid passes it).
+    pub next: f64,
+    pub j: f64,
+}
+
+/// The first arrival at or after `from` of a corner at `t`: `(j, t + (2 j + 1) tau)`.
+fn first_arrival(t: f64, from: f64, tau: f64) -> (f64, f64) {
+    let r = (from - t) / tau;
+    let mut j = if r <= 1.0 {
+        0.0
+    } else {
+        ((r - 1.0) * 0.5).ceil()
+    };
+    let mut ta = t + (2.0 * j + 1.0) * tau;
+    if ta < from {
+        j += 1.0;
+        ta = t + (2.0 * j + 1.0) * tau;
+    }
+    (j, ta)
+}
+
+impl Kink {
+    pub fn new(t: f64, jump: f64, slope: f64, travel: f64) -> Kink {
+        Kink {
+            t,
+            jump,
+            slope,
+            next: t + travel,
+            j: 0.0,
+        }
+    }
 }
 
 impl Rod {
@@ -474,7 +506,8 @@ impl Rod {
         if self.kinks.len() == KINKS {
             self.kinks.pop_front();
         }
-        self.kinks.push_back(Kink { t, jump, slope });
+        self.kinks
+            .push_back(Kink::new(t, jump, slope, self.params.wave_travel_time()));
     }
 
     /// The head acceleration between grid times is interpolated linearly, which would cut the
@@ -485,7 +518,7 @@ impl Rod {
     /// arrival falls inside the current grid interval, the interpolant is corrected by the exact
     /// difference between a kinked and a straight line. Returns the corrections of the value and
     /// of its rate at the communication time.
-    fn kink_correction(&self, theta: f64) -> (f64, f64) {
+    fn kink_correction(&mut self, theta: f64) -> (f64, f64) {
         if theta == 0.0 || self.kinks.is_empty() {
             return (0.0, 0.0);
         }
@@ -496,24 +529,23 @@ impl Rod {
         let alpha = 0.5 * self.params.youngs_modulus * self.params.fluidity();
         let eps = SNAP * dt;
         let (mut value, mut rate) = (0.0, 0.0);
-        for k in &self.kinks {
+        for k in self.kinks.iter_mut() {
             // The first arrival at or after tm. One exactly at tm counts: the grid value there is
             // the left limit of a jump (the lattice carries a front at its old value), so the
-            // interval after it still needs the jump.
-            let r = (tm - eps - k.t) / tau;
-            let mut j = if r <= 1.0 {
-                0.0
+            // interval after it still needs the jump. The cached arrival stays valid until the
+            // grid passes it, so most steps only compare.
+            if k.next >= tm - eps {
+                if k.next >= tn - eps {
+                    continue;
+                }
             } else {
-                ((r - 1.0) * 0.5).ceil()
-            };
-            let mut ta = k.t + (2.0 * j + 1.0) * tau;
-            if ta < tm - eps {
-                j += 1.0;
-                ta = k.t + (2.0 * j + 1.0) * tau;
+                let (j, ta) = first_arrival(k.t, tm - eps, tau);
+                (k.j, k.next) = (j, ta);
+                if ta >= tn - eps {
+                    continue;
+                }
             }
-            if ta >= tn - eps {
-                continue;
-            }
+            let (j, ta) = (k.j, k.next);
             let delay = (2.0 * j + 1.0) * tau;
             let sign = if j % 2.0 == 0.0 { 2.0 } else { -2.0 };
             let w = sign * (-alpha * delay).exp();
@@ -635,6 +667,7 @@ impl Rod {
     fn update_outputs(&mut self) {
         let n = self.grid.nodes - 1;
         let (_, theta) = self.position(self.st.time);
+        let (kink, kink_rate) = self.kink_correction(theta);
         let c = self.grid.coeffs;
         let cur = &self.cur;
 
@@ -675,7 +708,6 @@ impl Rod {
         let rate = |g: f64, p: f64| (p - g) * inv_dt;
         let mut out = Outputs::default();
         let mut rates = Outputs::default();
-        let (kink, kink_rate) = self.kink_correction(theta);
         out.head_acceleration = lerp(grid.head_acceleration, prov.head_acceleration) + kink;
         rates.head_acceleration = rate(grid.head_acceleration, prov.head_acceleration) + kink_rate;
         out.head_velocity = lerp(grid.head_velocity, prov.head_velocity);

@@ -227,11 +227,8 @@ impl Rod {
         let _count = r.u64()?;
         let mut corners = VecDeque::with_capacity(KINKS);
         for _ in 0..kinks {
-            let k = Kink {
-                t: r.f64()?,
-                jump: r.f64()?,
-                slope: r.f64()?,
-            };
+            let (t, jump, slope) = (r.f64()?, r.f64()?, r.f64()?);
+            let k = Kink::new(t, jump, slope, params.wave_travel_time());
             if !(k.t.is_finite() && k.jump.is_finite() && k.slope.is_finite()) {
                 return Err(StateError(
                     "rod state holds non-finite input corners".into(),
