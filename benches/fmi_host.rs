@@ -307,7 +307,7 @@ fn run_core(rod: &mut Rod, steps: usize) -> f64 {
         rod.set_input(ramp(t).0, 0.0).unwrap();
         rod.advance(black_box(H)).unwrap();
         t += H;
-        sink += rod.outputs().head_acceleration;
+        sink += rod.head_acceleration();
     }
     let dt = cpu() - start;
     black_box(sink);

@@ -157,7 +157,6 @@ impl Model for SpineModel {
 
     fn get_f64(&self, r: u32, out: &mut [f64]) -> Result<(), String> {
         let p = &self.params;
-        let o = self.outputs();
         let peaks = self.rod.as_ref().map(|r| *r.peaks());
         let peak = |f: fn(&crate::rod::Peaks) -> f64| peaks.as_ref().map_or(0.0, f);
         let v = match r {
@@ -171,18 +170,18 @@ impl Model for SpineModel {
             vr::INTERNAL_STEP_SIZE => p.internal_step_size(),
             vr::CROSS_SECTION_AREA => self.area,
             vr::SPINE_MASS => p.density * self.area * p.length,
-            vr::HIP_FORCE => -self.area * o.stress[0],
+            vr::HIP_FORCE => -self.area * self.outputs().stress[0],
             vr::DYNAMIC_RESPONSE_INDEX => self.dri.index(),
             vr::DRI_DEFLECTION => self.dri.deflection(),
-            vr::HEAD_ACCELERATION => o.head_acceleration,
-            vr::HIP_STRESS => o.stress[0],
-            vr::SPINE_COMPRESSION => o.compression,
+            vr::HEAD_ACCELERATION => self.rod.as_ref().map_or(0.0, |r| r.head_acceleration()),
+            vr::HIP_STRESS => self.outputs().stress[0],
+            vr::SPINE_COMPRESSION => self.outputs().compression,
             vr::PEAK_HEAD_ACCELERATION => peak(|p| p.head_acceleration),
             vr::PEAK_HEAD_ACCELERATION_TIME => self.start_time + peak(|p| p.head_acceleration_time),
             vr::PEAK_COMPRESSIVE_STRESS => peak(|p| p.compressive_stress),
             vr::PEAK_STRESS_POSITION => peak(|p| p.compressive_stress_position),
             vr::PEAK_STRESS_TIME => self.start_time + peak(|p| p.compressive_stress_time),
-            vr::STRESS => return put_stress(out, &o.stress),
+            vr::STRESS => return put_stress(out, &self.outputs().stress),
             other => return Err(format!("no Float64 variable has value reference {other}")),
         };
         put(out, v)

@@ -116,7 +116,7 @@ fn discrete_energy_balance_holds_to_round_off() {
         let mut worst = 0.0f64;
         let mut total_diss = 0.0;
         grid_walk(&mut rod, &g, 600, |rod, _| {
-            let (v, s) = (&velocity(rod)[..], rod.stress_profile());
+            let (v, s) = (&velocity(rod)[..], &rod.stress_profile()[..]);
             let (r1, q1) = invariants(v, s, z);
             let (r0, q0) = invariants(&prev.0, &prev.1, z);
             let (s0, s1) = (&prev.1, s);
@@ -244,7 +244,7 @@ fn any_step_sequence_gives_the_same_grid_values() {
             reference.stress_rate_profile(),
         ),
     ] {
-        let d = max_rel_diff(a, b);
+        let d = max_rel_diff(&a, &b);
         assert!(d <= 1e-14, "{name}: relative difference {d:e}");
     }
 }
@@ -310,7 +310,7 @@ fn twice_the_input_gives_exactly_twice_the_response() {
             assert_eq!(2.0 * o1.stress[j], o2.stress[j]);
         }
         for (x, y) in r1.stress_profile().iter().zip(r2.stress_profile()) {
-            assert_eq!(2.0 * x, *y);
+            assert_eq!(2.0 * x, y);
         }
         assert_eq!(
             2.0 * r1.peaks().compressive_stress,

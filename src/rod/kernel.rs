@@ -2,167 +2,180 @@
 //!
 //! Both characteristic pairs `(p, q) = (a, S)` and `(v, sigma)` obey the same linear system
 //! `p_t = q_x / rho`, `p_x = q_t / E + mu q`, so one update serves both. Integrating the
-//! compatibility relations along the two characteristics from `(i - 1, n)` and `(i + 1, n)` to
-//! `(i, n + 1)` with the trapezoidal rule for the source term `c mu q` gives, with
-//! `Z = rho c` and `k = mu dx / 2`,
+//! compatibility relations along the two characteristics from `(i + 1, n)` and `(i - 1, n)` to
+//! `(i, n + 1)` with the trapezoidal rule for the source term `c mu q` gives, with `Z = rho c` and
+//! `k = mu dx / 2`,
 //!
 //! ```text
 //!   p' + q'/Z = p[i+1] + q[i+1]/Z - k (q[i+1] + q')      (dx/dt = -c)
 //!   p' - q'/Z = p[i-1] - q[i-1]/Z + k (q[i-1] + q')      (dx/dt = +c)
 //! ```
 //!
-//! and solved for the new node:
+//! Moving the unknown `q'` to the left turns them into a pure transport of the node variables
 //!
 //! ```text
-//!   p' = (p[i+1] + p[i-1]) / 2 + alpha (q[i+1] - q[i-1]),   alpha = (1/Z - k) / 2
-//!   q' = beta (p[i+1] - p[i-1]) + gamma (q[i+1] + q[i-1]),  beta  = 1 / (2 (1/Z + k))
-//!                                                            gamma = (1/Z - k) beta
+//!   u = p + r q,   d = p - r q,     r = 1/Z + k = 1 / (2 beta)
+//!   u'[i] = u[i+1] - e (u[i+1] - d[i+1])          e = 2 k beta
+//!   d'[i] = d[i-1] + e (u[i-1] - d[i-1])
+//!   p = (u + d) / 2,   q = beta (u - d)
 //! ```
 //!
-//! For `k = 0` (elastic) this is the exact shift of the Riemann invariants `p -+ q/Z`; for
-//! `k > 0` it is second order. The velocity pair is carried relative to the base,
-//! `w = v - V(t)`: both invariants then lose the base's velocity increment `dV` over the step,
-//! which subtracts `dV` from `p'` and leaves `q'` unchanged (the base value is `w = 0`, and its
-//! stress comes from `base_q(dV, w[1], sigma[1])`). The boundaries use the one characteristic that reaches them:
-//! the base takes `p` from the input and `q' = 2 beta (p[1] - p') + 2 gamma q[1]`; the free head
-//! takes `q' = 0` and `p' = p[N-1] - 2 alpha q[N-1]`.
+//! so each new value comes from one neighbour only, and one internal step costs four operations
+//! per node and pair (a difference, a product, a difference and a sum) instead of ten for the
+//! same scheme in `(p, q)`. For `k = 0` (elastic) `e = 0`: the exact shift of the Riemann
+//! invariants `p -+ q/Z`; for `k > 0` it is second order. The map `(p, q) -> (u, d)` is
+//! invertible for every `k >= 0` (`r > 0`).
 //!
-//! The most compressive stress (with its node) and the most tensile stress are tracked in the
-//! same pass as the update. No fused multiply-add is used anywhere: the portable path and the AVX2
-//! path (explicit intrinsics, chosen at run time) execute the same IEEE operations in the same
-//! order on every node and give bit-identical results.
+//! ```text
+//!   t_{n+1}   d'u'    d'u'    d'u'        u' of node i comes from node i+1 (leftward),
+//!              \ /     \ /     \ /        d' of node i from node i-1 (rightward):
+//!               X       X       X
+//!              / \     / \     / \
+//!   t_n       u d     u d     u d
+//!            i-1      i      i+1
+//! ```
+//!
+//! The velocity pair is carried relative to the base, `w = v - V(t)`: the base's velocity
+//! increment `dV` over the step is subtracted from every new `p`, that is from both `u'` and `d'`
+//! (`q'` is unchanged). The boundaries use the one characteristic that reaches them: at the base
+//! the incoming `u'[0]` and the prescribed `p` give `d'[0] = 2 p - u'[0]`; at the free head
+//! (`q = 0`) the incoming `d'[N]` gives `u'[N] = d'[N]`.
+//!
+//! The update is out of place (old lattice to new), so the lattice at the start of a
+//! communication step stays intact for a rollback without a copy. The stress extremes of the old
+//! lattice come out of the same sweep (`beta > 0`, so those of `u - d` give them); [`finish`]
+//! takes those of the final lattice and checks it for non-finite values in one pass. A non-finite
+//! value, once there, reaches at least one node of every later lattice (every old node feeds a
+//! new one through operations that propagate it), so checking the final lattice suffices.
+//!
+//! The same Rust code is compiled twice, for baseline x86-64 and with AVX2 enabled (chosen at
+//! run time); the compiler vectorises it, and since Rust never contracts to fused multiply-adds
+//! both variants execute the same IEEE operations in the same order and give identical bits.
 
 /// Update coefficients of one internal step, derived from the material law.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Coeffs {
-    pub alpha: f64,
+    /// `q = beta (u - d)`.
     pub beta: f64,
-    pub gamma: f64,
+    /// `r = 1/Z + k`: `u = p + r q`, `d = p - r q`.
+    pub r: f64,
+    /// The share `e = 2 k beta` that the source term moves from one variable to the other.
+    pub e: f64,
 }
 
 impl Coeffs {
     /// Coefficients of the Maxwell law (`mu = 0` gives the elastic rod) on a grid of spacing `dx`.
     pub fn maxwell(impedance: f64, mu: f64, dx: f64) -> Coeffs {
-        let inv_z = 1.0 / impedance;
         let k = 0.5 * mu * dx;
-        let beta = 1.0 / (2.0 * (inv_z + k));
+        let r = 1.0 / impedance + k;
+        let beta = 1.0 / (2.0 * r);
         Coeffs {
-            alpha: 0.5 * (inv_z - k),
             beta,
-            gamma: (inv_z - k) * beta,
+            r,
+            e: 2.0 * k * beta,
         }
     }
 
-    /// New `p` at an interior node from its neighbours at the previous grid time.
+    /// `q` of a node from its `(u, d)`.
     #[inline(always)]
-    pub fn interior_p(&self, pl: f64, pr: f64, ql: f64, qr: f64) -> f64 {
-        0.5 * (pr + pl) + self.alpha * (qr - ql)
+    pub fn q(&self, u: f64, d: f64) -> f64 {
+        self.beta * (u - d)
     }
 
-    /// New `q` at an interior node from its neighbours at the previous grid time.
+    /// `p` of a node from its `(u, d)`.
     #[inline(always)]
-    pub fn interior_q(&self, pl: f64, pr: f64, ql: f64, qr: f64) -> f64 {
-        self.beta * (pr - pl) + self.gamma * (qr + ql)
+    pub fn p(&self, u: f64, d: f64) -> f64 {
+        0.5 * (u + d)
     }
 
-    /// New `q` at the base, where `p` is prescribed, from node 1 at the previous grid time.
+    /// The new `u` that node `i + 1` sends to node `i`, before the shift.
     #[inline(always)]
-    pub fn base_q(&self, p_base: f64, p1: f64, q1: f64) -> f64 {
-        2.0 * self.beta * (p1 - p_base) + 2.0 * self.gamma * q1
+    pub fn leftward(&self, u: f64, d: f64) -> f64 {
+        u - self.e * (u - d)
     }
 
-    /// New `p` at the free head (`q = 0`), from node `N - 1` at the previous grid time.
+    /// The new `d` that node `i - 1` sends to node `i`, before the shift.
     #[inline(always)]
-    pub fn head_p(&self, p_prev: f64, q_prev: f64) -> f64 {
-        p_prev - 2.0 * self.alpha * q_prev
+    pub fn rightward(&self, u: f64, d: f64) -> f64 {
+        d + self.e * (u - d)
     }
 }
 
-/// The nodal values of both characteristic pairs at one grid time (`N + 1` nodes each).
+/// The node variables of both characteristic pairs at one grid time (`N + 1` nodes each):
+/// `(u, d)` of the acceleration pair `(a, S)` and of the velocity pair `(w, sigma)`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct Lattice {
-    /// Acceleration `a`.
-    pub a: Vec<f64>,
-    /// Stress rate `S = sigma_t`.
-    pub s: Vec<f64>,
-    /// Velocity relative to the base, `w = v - v(0)`. Under a sustained input the absolute
-    /// velocity grows without bound while the stresses stay bounded; carrying `w` keeps the
-    /// stresses (differences of velocities) free of the cancellation that absolute velocities
-    /// would cause after a few seconds.
-    pub w: Vec<f64>,
-    /// Stress `sigma`.
-    pub sig: Vec<f64>,
+    /// `a + r S`.
+    pub u1: Vec<f64>,
+    /// `a - r S`.
+    pub d1: Vec<f64>,
+    /// `w + r sigma`, with `w = v - v(0)` the velocity relative to the base. Under a sustained
+    /// input the absolute velocity grows without bound while the stresses stay bounded; carrying
+    /// `w` keeps the stresses (differences of these) free of the cancellation that absolute
+    /// velocities would cause after a few seconds.
+    pub u2: Vec<f64>,
+    /// `w - r sigma`.
+    pub d2: Vec<f64>,
 }
 
 impl Lattice {
     pub fn at_rest(nodes: usize) -> Lattice {
         Lattice {
-            a: vec![0.0; nodes],
-            s: vec![0.0; nodes],
-            w: vec![0.0; nodes],
-            sig: vec![0.0; nodes],
+            u1: vec![0.0; nodes],
+            d1: vec![0.0; nodes],
+            u2: vec![0.0; nodes],
+            d2: vec![0.0; nodes],
         }
     }
 
     pub fn fill_rest(&mut self) {
-        for x in [&mut self.a, &mut self.s, &mut self.w, &mut self.sig] {
+        for x in self.arrays_mut() {
             x.fill(0.0);
         }
     }
 
+    pub fn arrays(&self) -> [&Vec<f64>; 4] {
+        [&self.u1, &self.d1, &self.u2, &self.d2]
+    }
+
+    pub fn arrays_mut(&mut self) -> [&mut Vec<f64>; 4] {
+        [&mut self.u1, &mut self.d1, &mut self.u2, &mut self.d2]
+    }
+
     /// Copies `other` into `self`, reusing the allocation when the sizes agree.
     pub fn copy_from(&mut self, other: &Lattice) {
-        for (dst, src) in [
-            (&mut self.a, &other.a),
-            (&mut self.s, &other.s),
-            (&mut self.w, &other.w),
-            (&mut self.sig, &other.sig),
-        ] {
+        for (dst, src) in self.arrays_mut().into_iter().zip(other.arrays()) {
             dst.clear();
             dst.extend_from_slice(src);
         }
     }
 
-    /// Whether every value is finite (once per communication step, so it must be cheap).
-    pub fn is_finite(&self, kernel: Kernel) -> bool {
-        match kernel {
-            #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2 if std::arch::is_x86_feature_detected!("avx2") => {
-                // SAFETY: the CPU was just checked to support AVX2, the only feature enabled.
-                unsafe { self.is_finite_avx2() }
+    /// Whether every value is finite (for decoded states; the step checks in [`finish`]).
+    pub fn is_finite(&self) -> bool {
+        self.arrays()
+            .iter()
+            .all(|x| x.iter().all(|y| y.is_finite()))
+    }
+
+    /// Re-expresses the lattice for other coefficients (a changed viscosity): through `(p, q)`.
+    pub fn convert(&mut self, from: &Coeffs, to: &Coeffs) {
+        let Lattice { u1, d1, u2, d2 } = self;
+        for (us, ds) in [(u1, d1), (u2, d2)] {
+            for (u, d) in us.iter_mut().zip(ds.iter_mut()) {
+                let (p, q) = (from.p(*u, *d), from.q(*u, *d));
+                (*u, *d) = (p + to.r * q, p - to.r * q);
             }
-            _ => self.is_finite_portable(),
         }
-    }
-
-    /// An integer or-fold over the exponent bits without early exit, so that it vectorises.
-    #[inline(always)]
-    fn is_finite_portable(&self) -> bool {
-        const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-        let flags = |x: &[f64]| {
-            x.iter().fold(0u64, |acc, y| {
-                acc | u64::from(y.to_bits() & EXPONENT == EXPONENT)
-            })
-        };
-        (flags(&self.a) | flags(&self.s) | flags(&self.w) | flags(&self.sig)) == 0
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn is_finite_avx2(&self) -> bool {
-        self.is_finite_portable()
     }
 }
 
-/// Stress extremes over the nodes of one grid time.
+/// Extremes of `u2 - d2` (the stress over `beta`) over the nodes of one lattice, and whether all
+/// of its values are finite (from [`finish`] only).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Extremes {
-    /// Most compressive (most negative) stress.
     pub min: f64,
-    /// Its node (the first one on a tie).
-    pub min_node: usize,
-    /// Most tensile stress.
     pub max: f64,
+    pub finite: bool,
 }
 
 /// Which compiled variant of the lattice update runs.
@@ -185,330 +198,520 @@ impl Kernel {
         }
         Kernel::Portable
     }
+
+    fn avx2(self) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            self == Kernel::Avx2 && std::arch::is_x86_feature_detected!("avx2")
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            false
+        }
+    }
 }
 
-/// Advances the lattice in place by one internal step: `base_a` is the input at the new grid
-/// time, `dv` the base velocity's increment over the step. Updating in place (each node's old value is read before it is overwritten) halves the
-/// working set, so the whole lattice of N = 1000 stays in the level-1 cache.
-pub(crate) fn step(
+/// The internal steps of one communication step and their lattices: it reads `start` and
+/// writes `a`, then goes `a -> b -> a ...`, so that `start` stays intact for a rollback.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Order {
+    pub start: usize,
+    pub a: usize,
+    pub b: usize,
+    pub steps: u64,
+}
+
+impl Order {
+    /// `steps` internal steps over the three lattices, starting from `start`.
+    pub fn new(start: usize, steps: u64) -> Order {
+        Order {
+            start,
+            a: (start + 1) % 3,
+            b: (start + 2) % 3,
+            steps,
+        }
+    }
+
+    /// The lattice that the last internal step writes (`steps >= 1`).
+    pub fn last(&self) -> usize {
+        self.at(self.steps.saturating_sub(1)).1
+    }
+
+    /// `(from, to)` of internal step `k` (0-based).
+    #[inline(always)]
+    pub fn at(&self, k: u64) -> (usize, usize) {
+        match k {
+            0 => (self.start, self.a),
+            k if k % 2 == 1 => (self.a, self.b),
+            _ => (self.b, self.a),
+        }
+    }
+}
+
+/// `lats[from]` to read and `lats[to]` to write (`from != to`).
+#[inline(always)]
+pub(crate) fn two(lats: &mut [Lattice; 3], from: usize, to: usize) -> (&Lattice, &mut Lattice) {
+    if from < to {
+        let (lo, hi) = lats.split_at_mut(to);
+        (&lo[from], &mut hi[0])
+    } else {
+        let (lo, hi) = lats.split_at_mut(from);
+        (&hi[0], &mut lo[to])
+    }
+}
+
+/// The stress peak over the lattices of a communication step, in Pa: updated from each
+/// lattice's extremes in time order, as the running peak of the whole run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Tracking {
+    /// `beta`, from `u - d` to stress.
+    pub beta: f64,
+    /// The most compressive stress so far.
+    pub peak: f64,
+    /// Largest `|stress|` so far.
+    pub max_abs: f64,
+    /// The last new peak in this communication step: its node and the number of internal steps
+    /// from the start lattice to the lattice it is in.
+    pub found: Option<(usize, u64)>,
+}
+
+impl Tracking {
+    #[inline(always)]
+    fn fold(&mut self, (min, max): (f64, f64), lat: &Lattice, k: u64) {
+        let (lo, hi) = (self.beta * min, self.beta * max);
+        if lo < self.peak {
+            self.peak = lo;
+            self.found = Some((node_of(lat, min), k));
+        }
+        let abs = hi.max(-lo);
+        if abs > self.max_abs {
+            self.max_abs = abs;
+        }
+    }
+}
+
+/// Runs the acceleration pair's `steps` internal steps: `base_a(k)` is the input at the new grid
+/// time of step `k`, and `head(k, a)` receives the new head acceleration. (The two pairs are
+/// independent: a communication step runs all internal steps of one pair, then of the other, so
+/// that only one pair's arrays are in use at a time, which keeps N = 1000 in the level-1 cache.)
+pub(crate) fn run_acceleration(
     kernel: Kernel,
     c: &Coeffs,
-    lat: &mut Lattice,
-    base_a: f64,
-    dv: f64,
-) -> Extremes {
-    match kernel {
-        #[cfg(target_arch = "x86_64")]
-        Kernel::Avx2 if std::arch::is_x86_feature_detected!("avx2") => {
-            // SAFETY: the CPU was just checked to support AVX2, the only feature these enable.
-            unsafe { avx2::advance_both(c, lat, base_a, dv) }
-        }
-        _ => {
-            advance_pair::<false>(c, &mut lat.a, &mut lat.s, base_a, 0.0);
-            advance_pair::<true>(c, &mut lat.w, &mut lat.sig, 0.0, dv)
-        }
-    }
-}
-
-/// Folds one more node into the extremes; strict comparisons keep the first node on ties.
-#[inline(always)]
-fn track(ext: &mut Extremes, q: f64, node: usize) {
-    if q < ext.min {
-        ext.min = q;
-        ext.min_node = node;
-    }
-    if q > ext.max {
-        ext.max = q;
-    }
-}
-
-/// The boundary nodes' new values, from the old values next to them (read before the sweep):
-/// `p = base` at the base, a free head, and every new `p` lowered by `shift`.
-#[inline(always)]
-fn boundaries(
-    c: &Coeffs,
-    p: &mut [f64],
-    q: &mut [f64],
-    (base, shift): (f64, f64),
-    old1: (f64, f64),
-    oldn1: (f64, f64),
+    lats: &mut [Lattice; 3],
+    order: Order,
+    base_a: impl Fn(u64) -> f64,
+    head: impl FnMut(u64, f64),
 ) {
-    let n = p.len() - 1;
-    p[0] = base;
-    q[0] = c.base_q(base + shift, old1.0, old1.1);
-    p[n] = c.head_p(oldn1.0, oldn1.1) - shift;
-    q[n] = 0.0;
+    #[cfg(target_arch = "x86_64")]
+    if kernel.avx2() {
+        // SAFETY: `avx2()` just checked that this CPU supports AVX2, the only feature enabled.
+        return unsafe { avx2::run_acceleration(c, lats, order, base_a, head) };
+    }
+    let _ = kernel;
+    run_acceleration_impl::<false>(c, lats, order, base_a, head);
 }
 
-/// Advances one pair `(p, q)` in place; with `TRACK` also returns the extremes of the new `q`.
-/// Portable variant: one scan, carrying the left neighbour's old value in a register.
-#[inline(always)]
-fn advance_pair<const TRACK: bool>(
+/// Runs the velocity pair's `steps` internal steps: `dv(k)` is the base velocity's increment
+/// over step `k`, `step(dv, old, new)` receives it with the relative velocity of the base to
+/// the head before and after, and `tracking` the stress extremes of every lattice but the start
+/// (tracked when it was committed) and the last one (by [`finish`]).
+pub(crate) fn run_velocity(
+    kernel: Kernel,
     c: &Coeffs,
-    p: &mut [f64],
-    q: &mut [f64],
+    lats: &mut [Lattice; 3],
+    order: Order,
+    dv: impl Fn(u64) -> f64,
+    step: impl FnMut(f64, f64, f64),
+    tracking: &mut Tracking,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if kernel.avx2() {
+        // SAFETY: as in `run_acceleration`.
+        return unsafe { avx2::run_velocity(c, lats, order, dv, step, tracking) };
+    }
+    let _ = kernel;
+    run_velocity_impl::<false>(c, lats, order, dv, step, tracking);
+}
+
+#[inline(always)]
+fn run_acceleration_impl<const AVX2: bool>(
+    c: &Coeffs,
+    lats: &mut [Lattice; 3],
+    order: Order,
+    base_a: impl Fn(u64) -> f64,
+    mut head: impl FnMut(u64, f64),
+) {
+    let n = lats[0].u1.len() - 1;
+    for k in 0..order.steps {
+        let (from, to) = order.at(k);
+        let (old, new) = two(lats, from, to);
+        let (u, d) = (&mut new.u1, &mut new.d1);
+        sweep::<false, false, AVX2>(c.e, (&old.u1, &old.d1), (u, d), base_a(k), 0.0);
+        // At the free head a = u1 = d1.
+        head(k, new.d1[n]);
+    }
+}
+
+#[inline(always)]
+fn run_velocity_impl<const AVX2: bool>(
+    c: &Coeffs,
+    lats: &mut [Lattice; 3],
+    order: Order,
+    dv: impl Fn(u64) -> f64,
+    mut step: impl FnMut(f64, f64, f64),
+    tracking: &mut Tracking,
+) {
+    let n = lats[0].u1.len() - 1;
+    for k in 0..order.steps {
+        let (from, to) = order.at(k);
+        let (old, new) = two(lats, from, to);
+        let (u, d) = (&mut new.u2, &mut new.d2);
+        let shift = dv(k);
+        let src = (&old.u2[..], &old.d2[..]);
+        // v(0) - v(L) = -w(L); at the free head w = u2 = d2.
+        let before = -old.d2[n];
+        if k > 0 {
+            let ext = sweep::<true, true, AVX2>(c.e, src, (u, d), 0.0, shift);
+            tracking.fold(ext, old, k);
+        } else {
+            sweep::<true, false, AVX2>(c.e, src, (u, d), 0.0, shift);
+        }
+        step(shift, before, -new.d2[n]);
+    }
+}
+
+/// Extremes of `u2 - d2` of the final lattice of a communication step, and whether every value
+/// is finite: `x - x` is 0 for every finite `x` and NaN otherwise, and so is the difference of
+/// two values unless one is not finite (or it overflows, which would make the stress infinite).
+pub(crate) fn finish(kernel: Kernel, lat: &Lattice) -> Extremes {
+    let mut acc = Acc::EMPTY;
+    let mut bad = [0.0; LANES];
+    let arrays = [&lat.u1[..], &lat.d1[..], &lat.u2[..], &lat.d2[..]];
+    #[cfg(target_arch = "x86_64")]
+    if kernel.avx2() {
+        // SAFETY: `avx2()` just checked that this CPU supports AVX2, the only feature enabled.
+        unsafe { avx2::finish(arrays, &mut acc, &mut bad) };
+    } else {
+        finish_portable(arrays, &mut acc, &mut bad);
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = kernel;
+        finish_portable(arrays, &mut acc, &mut bad);
+    }
+    let (min, max) = acc.reduce();
+    Extremes {
+        min,
+        max,
+        finite: bad.iter().all(|&b| b == 0.0),
+    }
+}
+
+/// The offsets of the chunks of `LANES` that cover `0 .. len` (`len >= LANES`): whole chunks,
+/// then one that ends at `len` and overlaps the one before. The update is out of place and the
+/// folds are idempotent, so the overlap computes the same values twice and changes nothing.
+#[inline(always)]
+fn for_chunks(len: usize, mut chunk: impl FnMut(usize)) {
+    let mut o = 0;
+    loop {
+        chunk(o);
+        if o + LANES >= len {
+            break;
+        }
+        o = (o + LANES).min(len - LANES);
+    }
+}
+
+// `x - x` is the point: 0 for finite `x`, NaN otherwise.
+#[allow(clippy::eq_op)]
+fn finish_portable(a: [&[f64]; 4], acc: &mut Acc, bad: &mut [f64; LANES]) {
+    let len = a[0].len();
+    let mut node = |i: usize, lane: usize| {
+        let (x1, x2) = (a[0][i] - a[1][i], a[2][i] - a[3][i]);
+        bad[lane] += (x1 - x1) + (x2 - x2);
+        acc.fold(lane, x2);
+    };
+    if len < LANES {
+        (0..len).for_each(|i| node(i, i));
+        return;
+    }
+    for_chunks(len, |o| (0..LANES).for_each(|l| node(o + l, l)));
+}
+
+/// Lanes of the per-lane extremes: two vectors of four, for two independent chains.
+const LANES: usize = 8;
+
+/// Per-lane running minimum and maximum, reduced in a fixed order, so that every compiled
+/// variant folds the same values in the same way.
+struct Acc {
+    min: [f64; LANES],
+    max: [f64; LANES],
+}
+
+impl Acc {
+    const EMPTY: Acc = Acc {
+        min: [f64::INFINITY; LANES],
+        max: [f64::NEG_INFINITY; LANES],
+    };
+
+    /// `x < m ? x : m` and `x > m ? x : m`: the select pattern of the vector min and max.
+    #[inline(always)]
+    fn fold(&mut self, lane: usize, x: f64) {
+        self.min[lane] = if x < self.min[lane] {
+            x
+        } else {
+            self.min[lane]
+        };
+        self.max[lane] = if x > self.max[lane] {
+            x
+        } else {
+            self.max[lane]
+        };
+    }
+
+    #[inline(always)]
+    fn reduce(&self) -> (f64, f64) {
+        let (mut lo, mut hi) = (self.min[0], self.max[0]);
+        for l in 1..LANES {
+            lo = if self.min[l] < lo { self.min[l] } else { lo };
+            hi = if self.max[l] > hi { self.max[l] } else { hi };
+        }
+        (lo, hi)
+    }
+}
+
+/// One internal step of one pair from `(ou, od)` to `(nu, nd)`: every node sends `u'` left and
+/// `d'` right, then the boundaries; `base` is the prescribed `p` at the base after the shift.
+/// With `TRACK`, returns the extremes of the old `u - d`.
+#[inline(always)]
+fn sweep<const SHIFT: bool, const TRACK: bool, const AVX2: bool>(
+    e: f64,
+    (ou, od): (&[f64], &[f64]),
+    (nu, nd): (&mut [f64], &mut [f64]),
     base: f64,
     shift: f64,
-) -> Extremes {
-    let n = p.len() - 1;
-    let (old1, oldn1) = ((p[1], q[1]), (p[n - 1], q[n - 1]));
-    let mut ext = Extremes {
-        min: f64::INFINITY,
-        min_node: 0,
-        max: f64::NEG_INFINITY,
-    };
-    if TRACK {
-        // Node order base, interior, head: the first node wins ties, as in the AVX2 variant.
-        track(&mut ext, c.base_q(base + shift, old1.0, old1.1), 0);
-    }
-    let mut left = (p[0], q[0]);
-    for i in 1..n {
-        let (pl, ql) = left;
-        let (pr, qr) = (p[i + 1], q[i + 1]);
-        left = (p[i], q[i]);
-        let qv = c.interior_q(pl, pr, ql, qr);
-        p[i] = c.interior_p(pl, pr, ql, qr) - shift;
-        q[i] = qv;
-        if TRACK {
-            track(&mut ext, qv, i);
+) -> (f64, f64) {
+    let n = ou.len() - 1;
+    let mut acc = Acc::EMPTY;
+    // Interior nodes j = 1 ..= n - 1 send u' to j - 1 and d' to j + 1.
+    let m = n - 1;
+    {
+        let (su, sd) = (&ou[1..n], &od[1..n]);
+        let (left, right) = (&mut nu[..m], &mut nd[2..]);
+        let io = Interior {
+            su,
+            sd,
+            left,
+            right,
+        };
+        #[cfg(target_arch = "x86_64")]
+        if AVX2 {
+            // SAFETY: AVX2 is only true inside the `avx2` module's entry points, which run on
+            // CPUs that were checked to support AVX2.
+            unsafe { avx2::interior::<SHIFT, TRACK>(e, shift, io, &mut acc) };
+        } else {
+            interior::<SHIFT, TRACK>(e, shift, io, &mut acc);
         }
+        #[cfg(not(target_arch = "x86_64"))]
+        interior::<SHIFT, TRACK>(e, shift, io, &mut acc);
     }
-    boundaries(c, p, q, (base, shift), old1, oldn1);
+    // The boundary nodes send one way only: the base to node 1, the head to node n - 1.
+    let lower = |v: f64| if SHIFT { v - shift } else { v };
+    let (u0, d0, un, dn) = (ou[0], od[0], ou[n], od[n]);
+    let (x0, xn) = (u0 - d0, un - dn);
+    nd[1] = lower(d0 + e * x0);
+    nu[n - 1] = lower(un - e * xn);
     if TRACK {
-        track(&mut ext, q[n], n);
+        acc.fold(0, x0);
+        acc.fold(0, xn);
     }
-    ext
+    // Base: p prescribed, the incoming u'[0] gives d'[0]. Head: q = 0, so u'[n] = d'[n].
+    nd[0] = 2.0 * base - nu[0];
+    nu[n] = nd[n];
+    if TRACK {
+        acc.reduce()
+    } else {
+        (f64::INFINITY, f64::NEG_INFINITY)
+    }
 }
 
-/// The AVX2 variant: four nodes per instruction, the same operations in the same order as the
-/// portable variant (no FMA), and the extremes tracked per lane in the same pass, with the first
-/// node kept on ties, so both variants return identical bits.
+/// What one interior node `(u, d)` sends: `u'` to the left, `d'` to the right (shifted), and
+/// its `u - d`. The order of operations is the one every variant follows.
+#[inline(always)]
+fn send<const SHIFT: bool>(e: f64, shift: f64, u: f64, d: f64) -> (f64, f64, f64) {
+    let diff = u - d;
+    let x = e * diff;
+    let (l, r) = (u - x, d + x);
+    if SHIFT {
+        (l - shift, r - shift, diff)
+    } else {
+        (l, r, diff)
+    }
+}
+
+/// The interior sweep's slices: node `i + 1`'s old `(u, d)` are `su[i]`, `sd[i]`; it sends to
+/// `left[i]` (node `i`) and `right[i]` (node `i + 2`).
+struct Interior<'a> {
+    su: &'a [f64],
+    sd: &'a [f64],
+    left: &'a mut [f64],
+    right: &'a mut [f64],
+}
+
+fn interior<const SHIFT: bool, const TRACK: bool>(
+    e: f64,
+    shift: f64,
+    io: Interior<'_>,
+    acc: &mut Acc,
+) {
+    let mut node = |i: usize, lane: usize| {
+        let (l, r, diff) = send::<SHIFT>(e, shift, io.su[i], io.sd[i]);
+        io.left[i] = l;
+        io.right[i] = r;
+        if TRACK {
+            acc.fold(lane, diff);
+        }
+    };
+    let m = io.su.len();
+    if m < LANES {
+        (0..m).for_each(|i| node(i, i));
+        return;
+    }
+    for_chunks(m, |o| (0..LANES).for_each(|l| node(o + l, l)));
+}
+
+/// The AVX2 variants: whole communication steps (so that the check for AVX2 is made once per
+/// pair and communication step), and the chunked loops with the same operations per element,
+/// four lanes per instruction, two registers per chunk of `LANES` (`min_pd(x, m)` is
+/// `x < m ? x : m` and `max_pd(x, m)` is `x > m ? x : m`, as in `Acc::fold`).
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{boundaries, track, Coeffs, Extremes, Lattice};
+    use super::{for_chunks, Acc, Coeffs, Interior, Lattice, Order, Tracking, LANES};
     use std::arch::x86_64::*;
 
-    const LANES: usize = 4;
-
-    /// Per-lane running minimum (with the group it came from) and maximum.
-    #[derive(Clone, Copy)]
-    struct Acc {
-        min: __m256d,
-        grp: __m256d,
-        max: __m256d,
-    }
-
-    impl Acc {
-        #[target_feature(enable = "avx2")]
-        fn new() -> Acc {
-            Acc {
-                min: _mm256_set1_pd(f64::INFINITY),
-                grp: _mm256_setzero_pd(),
-                max: _mm256_set1_pd(f64::NEG_INFINITY),
-            }
-        }
-
-        /// Strict comparisons, as in the portable scan: a later equal value never replaces.
-        /// (`min_pd(q, m)` is `q < m ? q : m` and `max_pd(q, m)` is `q > m ? q : m`.)
-        #[target_feature(enable = "avx2")]
-        #[inline]
-        fn fold(&mut self, q: __m256d, group: __m256d) {
-            let less = _mm256_cmp_pd::<_CMP_LT_OQ>(q, self.min);
-            self.grp = _mm256_blendv_pd(self.grp, group, less);
-            self.min = _mm256_min_pd(q, self.min);
-            self.max = _mm256_max_pd(q, self.max);
-        }
-
-        /// Folds the lanes into `ext`; of equal minima the lowest node wins.
-        #[target_feature(enable = "avx2")]
-        fn reduce(&self, ext: &mut Extremes) {
-            let (mut mins, mut grps, mut maxs) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-            // SAFETY: each array holds exactly four f64, the width of one unaligned store.
-            unsafe {
-                _mm256_storeu_pd(mins.as_mut_ptr(), self.min);
-                _mm256_storeu_pd(grps.as_mut_ptr(), self.grp);
-                _mm256_storeu_pd(maxs.as_mut_ptr(), self.max);
-            }
-            for l in 0..LANES {
-                let node = 1 + grps[l] as usize * LANES + l;
-                if mins[l] < ext.min || (mins[l] == ext.min && node < ext.min_node) {
-                    ext.min = mins[l];
-                    ext.min_node = node;
-                }
-                if maxs[l] > ext.max {
-                    ext.max = maxs[l];
-                }
-            }
-        }
-    }
-
-    /// Old values that the scalar tail needs (nodes `from ..= n`), saved before the vector
-    /// sweep overwrites node `from`.
-    struct Tail {
-        from: usize,
-        p: [f64; LANES + 2],
-        q: [f64; LANES + 2],
-    }
-
-    impl Tail {
-        fn save(p: &[f64], q: &[f64], from: usize) -> Tail {
-            let mut t = Tail {
-                from,
-                p: [0.0; LANES + 2],
-                q: [0.0; LANES + 2],
-            };
-            for (k, i) in (from..p.len()).enumerate() {
-                t.p[k] = p[i];
-                t.q[k] = q[i];
-            }
-            t
-        }
-
-        /// Updates the interior nodes after the vector groups, tracking them if asked.
-        fn finish(
-            &self,
-            c: &Coeffs,
-            p: &mut [f64],
-            q: &mut [f64],
-            shift: f64,
-            ext: Option<&mut Extremes>,
-        ) {
-            let n = p.len() - 1;
-            let mut ext = ext;
-            for i in self.from + 1..n {
-                let k = i - self.from;
-                let (pl, pr) = (self.p[k - 1], self.p[k + 1]);
-                let (ql, qr) = (self.q[k - 1], self.q[k + 1]);
-                let qv = c.interior_q(pl, pr, ql, qr);
-                p[i] = c.interior_p(pl, pr, ql, qr) - shift;
-                q[i] = qv;
-                if let Some(e) = ext.as_deref_mut() {
-                    track(e, qv, i);
-                }
-            }
-        }
-    }
-
-    /// The update of four interior nodes from their left and right neighbours, in the order of
-    /// [`Coeffs::interior_p`] and [`Coeffs::interior_q`].
     #[target_feature(enable = "avx2")]
-    #[inline]
-    fn update(
-        k: &[__m256d; 4],
-        pl: __m256d,
-        pr: __m256d,
-        ql: __m256d,
-        qr: __m256d,
-    ) -> (__m256d, __m256d) {
-        let [half, alpha, beta, gamma] = *k;
-        let pv = _mm256_add_pd(
-            _mm256_mul_pd(half, _mm256_add_pd(pr, pl)),
-            _mm256_mul_pd(alpha, _mm256_sub_pd(qr, ql)),
-        );
-        let qv = _mm256_add_pd(
-            _mm256_mul_pd(beta, _mm256_sub_pd(pr, pl)),
-            _mm256_mul_pd(gamma, _mm256_add_pd(qr, ql)),
-        );
-        (pv, qv)
+    pub(super) fn run_acceleration(
+        c: &Coeffs,
+        lats: &mut [Lattice; 3],
+        order: Order,
+        base_a: impl Fn(u64) -> f64,
+        head: impl FnMut(u64, f64),
+    ) {
+        super::run_acceleration_impl::<true>(c, lats, order, base_a, head);
     }
 
-    /// Advances both pairs in one sweep: `(a, S)` untracked and `(w, sigma)` with its extremes.
-    /// Interleaving the two independent pairs gives the processor two dependency chains per
-    /// group.
     #[target_feature(enable = "avx2")]
-    pub(super) fn advance_both(c: &Coeffs, lat: &mut Lattice, base_a: f64, dv: f64) -> Extremes {
-        let Lattice { a, s, w: v, sig } = lat;
-        let n = a.len() - 1;
-        assert!(n >= 1 && s.len() == n + 1 && v.len() == n + 1 && sig.len() == n + 1);
-        let old_a = ((a[1], s[1]), (a[n - 1], s[n - 1]));
-        let old_v = ((v[1], sig[1]), (v[n - 1], sig[n - 1]));
-        let m = n - 1; // interior nodes 1 ..= m
-        let groups = m / LANES;
-        let tail_a = Tail::save(a, s, groups * LANES);
-        let tail_v = Tail::save(v, sig, groups * LANES);
-
-        let shift = _mm256_set1_pd(dv);
-        let one = _mm256_set1_pd(1.0);
-        let k = [
-            _mm256_set1_pd(0.5),
-            _mm256_set1_pd(c.alpha),
-            _mm256_set1_pd(c.beta),
-            _mm256_set1_pd(c.gamma),
-        ];
-        let mut acc = Acc::new();
-        // The group index as a vector, for the blend that records where each lane's minimum is.
-        let mut gvec = _mm256_setzero_pd();
-        if groups > 0 {
-            let (ap, sp) = (a.as_mut_ptr(), s.as_mut_ptr());
-            let (vp, gp) = (v.as_mut_ptr(), sig.as_mut_ptr());
-            // SAFETY: group g reads nodes 4g + 2 ..= 4g + 5 and, when a group g + 1 exists,
-            // 4g + 4 ..= 4g + 7 (then g + 1 < groups = m / 4, so 4g + 7 < m), and writes nodes
-            // 4g + 1 ..= 4g + 4; with g < groups every index is <= m + 1 = n, inside all four
-            // slices of length n + 1 (checked above), which are distinct allocations. Both loads
-            // come before group g's store overwrites nodes 4g + 1 ..= 4g + 4, so every update
-            // reads old values only, as the portable scan does.
-            unsafe {
-                let mut al = _mm256_loadu_pd(ap);
-                let mut sl = _mm256_loadu_pd(sp);
-                let mut vl = _mm256_loadu_pd(vp);
-                let mut gl = _mm256_loadu_pd(gp);
-                // One group: loads its right neighbours and (when `$next`) the next group's left
-                // neighbours before storing, then folds the new stresses into the extremes.
-                macro_rules! group {
-                    ($g:expr, $next:expr) => {{
-                        let i = $g * LANES;
-                        let ar = _mm256_loadu_pd(ap.add(i + 2));
-                        let sr = _mm256_loadu_pd(sp.add(i + 2));
-                        let vr = _mm256_loadu_pd(vp.add(i + 2));
-                        let gr = _mm256_loadu_pd(gp.add(i + 2));
-                        let next = if $next {
-                            (
-                                _mm256_loadu_pd(ap.add(i + LANES)),
-                                _mm256_loadu_pd(sp.add(i + LANES)),
-                                _mm256_loadu_pd(vp.add(i + LANES)),
-                                _mm256_loadu_pd(gp.add(i + LANES)),
-                            )
-                        } else {
-                            (al, sl, vl, gl)
-                        };
-                        // The acceleration pair has no shift: `x - 0.0 == x` for every x, so
-                        // skipping it matches the portable variant's subtraction bit for bit.
-                        let (anew, snew) = update(&k, al, ar, sl, sr);
-                        let (vnew, gnew) = update(&k, vl, vr, gl, gr);
-                        let vnew = _mm256_sub_pd(vnew, shift);
-                        _mm256_storeu_pd(ap.add(i + 1), anew);
-                        _mm256_storeu_pd(sp.add(i + 1), snew);
-                        _mm256_storeu_pd(vp.add(i + 1), vnew);
-                        _mm256_storeu_pd(gp.add(i + 1), gnew);
-                        acc.fold(gnew, gvec);
-                        gvec = _mm256_add_pd(gvec, one);
-                        (al, sl, vl, gl) = next;
-                    }};
-                }
-                // Every group but the last loads the next group's left neighbours.
-                for g in 0..groups - 1 {
-                    group!(g, true);
-                }
-                group!(groups - 1, false);
-                // The carried neighbours and index of a group that does not exist.
-                let _ = (al, sl, vl, gl, gvec);
-            }
-        }
-        tail_a.finish(c, a, s, 0.0, None);
-        let mut ext = Extremes {
-            min: f64::INFINITY,
-            min_node: 0,
-            max: f64::NEG_INFINITY,
-        };
-        track(&mut ext, c.base_q(dv, old_v.0 .0, old_v.0 .1), 0);
-        tail_v.finish(c, v, sig, dv, Some(&mut ext));
-        boundaries(c, a, s, (base_a, 0.0), old_a.0, old_a.1);
-        boundaries(c, v, sig, (0.0, dv), old_v.0, old_v.1);
-        // Ties between lanes and the nodes tracked so far go to the lower node.
-        if groups > 0 {
-            acc.reduce(&mut ext);
-        }
-        track(&mut ext, sig[n], n);
-        ext
+    pub(super) fn run_velocity(
+        c: &Coeffs,
+        lats: &mut [Lattice; 3],
+        order: Order,
+        dv: impl Fn(u64) -> f64,
+        step: impl FnMut(f64, f64, f64),
+        tracking: &mut Tracking,
+    ) {
+        super::run_velocity_impl::<true>(c, lats, order, dv, step, tracking);
     }
+
+    #[target_feature(enable = "avx2")]
+    pub(super) fn interior<const SHIFT: bool, const TRACK: bool>(
+        e: f64,
+        shift: f64,
+        io: Interior<'_>,
+        acc: &mut Acc,
+    ) {
+        let m = io.su.len();
+        if m < LANES {
+            return super::interior::<SHIFT, TRACK>(e, shift, io, acc);
+        }
+        assert!(io.sd.len() == m && io.left.len() == m && io.right.len() == m);
+        let (ev, sv) = (_mm256_set1_pd(e), _mm256_set1_pd(shift));
+        let (mut mn, mut mx) = (
+            [_mm256_set1_pd(f64::INFINITY); 2],
+            [_mm256_set1_pd(f64::NEG_INFINITY); 2],
+        );
+        let (su, sd) = (io.su.as_ptr(), io.sd.as_ptr());
+        let (left, right) = (io.left.as_mut_ptr(), io.right.as_mut_ptr());
+        for_chunks(m, |o| {
+            for h in 0..2 {
+                let i = o + 4 * h;
+                // SAFETY: for_chunks gives o + LANES <= m, so i + 4 <= m, inside all four
+                // slices (of length m, checked above), which do not overlap (two shared and two
+                // distinct exclusive borrows).
+                unsafe {
+                    let u = _mm256_loadu_pd(su.add(i));
+                    let d = _mm256_loadu_pd(sd.add(i));
+                    let diff = _mm256_sub_pd(u, d);
+                    let x = _mm256_mul_pd(ev, diff);
+                    let mut l = _mm256_sub_pd(u, x);
+                    let mut r = _mm256_add_pd(d, x);
+                    if SHIFT {
+                        l = _mm256_sub_pd(l, sv);
+                        r = _mm256_sub_pd(r, sv);
+                    }
+                    _mm256_storeu_pd(left.add(i), l);
+                    _mm256_storeu_pd(right.add(i), r);
+                    if TRACK {
+                        mn[h] = _mm256_min_pd(diff, mn[h]);
+                        mx[h] = _mm256_max_pd(diff, mx[h]);
+                    }
+                }
+            }
+        });
+        if TRACK {
+            store(&mut acc.min, mn);
+            store(&mut acc.max, mx);
+        }
+    }
+
+    #[target_feature(enable = "avx2")]
+    fn store(dst: &mut [f64; LANES], v: [__m256d; 2]) {
+        // SAFETY: dst holds LANES = 8 f64: two unaligned stores of four.
+        unsafe {
+            _mm256_storeu_pd(dst.as_mut_ptr(), v[0]);
+            _mm256_storeu_pd(dst.as_mut_ptr().add(4), v[1]);
+        }
+    }
+
+    #[target_feature(enable = "avx2")]
+    pub(super) fn finish(a: [&[f64]; 4], acc: &mut Acc, bad: &mut [f64; LANES]) {
+        let len = a[0].len();
+        if len < LANES || a.iter().any(|x| x.len() != len) {
+            return super::finish_portable(a, acc, bad);
+        }
+        let p = a.map(|x| x.as_ptr());
+        let (mut mn, mut mx, mut bd) = (
+            [_mm256_set1_pd(f64::INFINITY); 2],
+            [_mm256_set1_pd(f64::NEG_INFINITY); 2],
+            [_mm256_setzero_pd(); 2],
+        );
+        for_chunks(len, |o| {
+            for h in 0..2 {
+                let k = o + 4 * h;
+                // SAFETY: k + 4 <= len, the length of all four slices (checked above).
+                unsafe {
+                    let x1 =
+                        _mm256_sub_pd(_mm256_loadu_pd(p[0].add(k)), _mm256_loadu_pd(p[1].add(k)));
+                    let x2 =
+                        _mm256_sub_pd(_mm256_loadu_pd(p[2].add(k)), _mm256_loadu_pd(p[3].add(k)));
+                    let z = _mm256_add_pd(_mm256_sub_pd(x1, x1), _mm256_sub_pd(x2, x2));
+                    bd[h] = _mm256_add_pd(bd[h], z);
+                    mn[h] = _mm256_min_pd(x2, mn[h]);
+                    mx[h] = _mm256_max_pd(x2, mx[h]);
+                }
+            }
+        });
+        store(&mut acc.min, mn);
+        store(&mut acc.max, mx);
+        store(bad, bd);
+    }
+}
+
+/// The first node where `u2 - d2` equals `value` (the node of a new stress extreme; found only
+/// when one occurs, so that the sweep need not carry indices).
+pub(crate) fn node_of(lat: &Lattice, value: f64) -> usize {
+    lat.u2
+        .iter()
+        .zip(&lat.d2)
+        .position(|(u, d)| u - d == value)
+        .unwrap_or(0)
 }

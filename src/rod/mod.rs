@@ -69,6 +69,7 @@ pub use params::{Material, ParamError, RodParams, CELLS_MAX, CELLS_MIN};
 pub use state::StateError;
 
 use kernel::{Coeffs, Lattice};
+use std::cell::OnceCell;
 use std::collections::VecDeque;
 use std::fmt;
 
@@ -93,7 +94,10 @@ pub struct Outputs {
     pub compression: f64,
 }
 
-/// Running extremes since the last reset, over grid times and communication points.
+/// Running extremes since the last reset. The stress extremes are those of the grid solution
+/// (every node at every grid time; between grid times and nodes the outputs interpolate it, so
+/// they cannot go beyond); the head acceleration's also include the communication points,
+/// where its kink correction can go beyond the grid values.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Peaks {
     /// Largest (signed) head acceleration in m/s2.
@@ -156,17 +160,29 @@ struct Grid {
     dx: f64,
     dt: f64,
     coeffs: Coeffs,
+    /// Where each stress station sits: node `i0` and the weight `w` of node `i0 + 1` (0 when
+    /// the station is a node).
+    stations: [(usize, f64); STATIONS],
 }
 
 impl Grid {
     fn new(p: &RodParams) -> Grid {
         let c = p.wave_speed();
         let dx = p.length / f64::from(p.cells);
+        let n = p.cells as usize;
+        let mut stations = [(0, 0.0); STATIONS];
+        for (j, st) in stations.iter_mut().enumerate() {
+            // Station x = j L / 10 sits at node coordinate j N / 10, in exact integer arithmetic.
+            let num = j * n;
+            let (i0, rem) = (num / (STATIONS - 1), num % (STATIONS - 1));
+            *st = (i0, rem as f64 / (STATIONS - 1) as f64);
+        }
         Grid {
-            nodes: p.cells as usize + 1,
+            nodes: n + 1,
             dx,
             dt: dx / c,
             coeffs: Coeffs::maxwell(p.density * c, p.fluidity(), dx),
+            stations,
         }
     }
 
@@ -223,6 +239,32 @@ impl Scalars {
     fn input_at(&self, t: f64) -> f64 {
         self.seg_g0 + self.slope * (t - self.seg_t0)
     }
+
+    /// Exact increment `V(t) - V(tg)` of the base velocity for `t` in `[tg, tg + dt]` from the
+    /// grid time `tg` of the committed state or later, integrating the linear input of the
+    /// current segment (which may start inside the interval, after `seg_dv0` of it).
+    fn increment(&self, tg: f64, t: f64) -> f64 {
+        let (start, dv0) = if self.seg_t0 > tg {
+            (self.seg_t0, self.seg_dv0)
+        } else {
+            (tg, 0.0)
+        };
+        if t <= start {
+            return dv0;
+        }
+        dv0 + (t - start) * 0.5 * (self.input_at(start) + self.input_at(t))
+    }
+
+    /// Adds `dv` to the base velocity (Knuth's two-sum, then renormalised).
+    fn accumulate_base_velocity(&mut self, dv: f64) {
+        let (hi, lo) = (self.base_v, self.base_v_lo);
+        let s = hi + dv;
+        let bb = s - hi;
+        let lo = lo + ((hi - (s - bb)) + (dv - bb));
+        let hi2 = s + lo;
+        self.base_v = hi2;
+        self.base_v_lo = lo - (hi2 - s);
+    }
 }
 
 /// The rod: parameters, committed grid state and the outputs at the communication time.
@@ -231,19 +273,68 @@ pub struct Rod {
     params: RodParams,
     grid: Grid,
     kernel: Kernel,
-    cur: Lattice,
-    /// The lattice at the start of the current communication step, for a rollback.
-    backup: Lattice,
+    /// Three lattices: the committed one (`lats[cur]`) and two that the out-of-place update
+    /// alternates between within a communication step, so that the lattice at its start stays
+    /// intact for a rollback without being copied.
+    lats: [Lattice; 3],
+    cur: usize,
     st: Scalars,
     /// Recent corners of the input, for the kink correction of the head acceleration.
-    kinks: VecDeque<Kink>,
-    outputs: Outputs,
-    rates: Outputs,
+    kinks: Corners,
+    /// Head acceleration and its rate at the communication time (with the kink correction).
+    head: (f64, f64),
+    /// Fraction of a grid step from the committed grid time to the communication time.
+    theta: f64,
+    /// The base velocity's increment to the next grid time under the input at the communication
+    /// time (a later `set_input` does not change the outputs there).
+    prov_dv: f64,
+    /// The other outputs and all rates, computed when first asked for after a step.
+    lazy: OnceCell<(Outputs, Outputs)>,
 }
 
 /// Most input corners remembered for the kink correction: enough for the few corners of a ramp
 /// or a pulse, bounded so that the per-step work stays small.
 const KINKS: usize = 64;
+
+/// A corner's front is forgotten once its weight `exp(-alpha (2k + 1) L / c)` is below
+/// `exp(-FORGET)`, about 1e-17: it can no longer change the head acceleration.
+const FORGET: f64 = 39.1;
+
+/// The remembered input corners, oldest first, and a lower bound of their next arrivals at the
+/// head (so that a step with none due skips them).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Corners {
+    pub list: VecDeque<Kink>,
+    pub due: f64,
+}
+
+impl Corners {
+    fn new() -> Corners {
+        Corners {
+            list: VecDeque::with_capacity(KINKS),
+            due: f64::INFINITY,
+        }
+    }
+
+    pub(crate) fn from_list(list: VecDeque<Kink>) -> Corners {
+        let due = list.iter().map(|k| k.next).fold(f64::INFINITY, f64::min);
+        Corners { list, due }
+    }
+
+    fn clear(&mut self) {
+        self.list.clear();
+        self.due = f64::INFINITY;
+    }
+
+    /// Remembers a corner; the oldest goes when `KINKS` are remembered.
+    fn push(&mut self, k: Kink) {
+        if self.list.len() == KINKS {
+            self.list.pop_front();
+        }
+        self.due = self.due.min(k.next);
+        self.list.push_back(k);
+    }
+}
 
 /// A corner of the input at time `t`: a jump of the value and a change of the slope.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -294,12 +385,18 @@ impl Rod {
             params,
             grid,
             kernel: Kernel::detect(),
-            cur: Lattice::at_rest(grid.nodes),
-            backup: Lattice::at_rest(grid.nodes),
+            lats: [
+                Lattice::at_rest(grid.nodes),
+                Lattice::at_rest(grid.nodes),
+                Lattice::at_rest(grid.nodes),
+            ],
+            cur: 0,
             st: Scalars::REST,
-            kinks: VecDeque::with_capacity(KINKS),
-            outputs: Outputs::default(),
-            rates: Outputs::default(),
+            kinks: Corners::new(),
+            head: (0.0, 0.0),
+            theta: 0.0,
+            prov_dv: 0.0,
+            lazy: OnceCell::new(),
         };
         rod.update_outputs();
         Ok(rod)
@@ -314,7 +411,12 @@ impl Rod {
     pub fn set_viscosity(&mut self, viscosity: f64) -> Result<(), ParamError> {
         params::check_positive("viscosity", "Pa s", viscosity)?;
         self.params.viscosity = viscosity;
+        let old = self.grid.coeffs;
         self.grid = Grid::new(&self.params);
+        if self.grid.coeffs != old {
+            // The node variables depend on the coefficients; the physical state does not.
+            self.lats[self.cur].convert(&old, &self.grid.coeffs);
+        }
         Ok(())
     }
 
@@ -335,7 +437,7 @@ impl Rod {
 
     /// Back to rest at `t = 0`, input 0, peaks cleared.
     pub fn reset(&mut self) {
-        self.cur.fill_rest();
+        self.lats[self.cur].fill_rest();
         self.st = Scalars::REST;
         self.kinks.clear();
         self.update_outputs();
@@ -404,42 +506,59 @@ impl Rod {
         }
         let (last, _) = self.position(target);
         let saved_scalars = self.st;
-        let saved_outputs = (self.outputs, self.rates);
+        let saved_outputs = (self.head, self.theta, self.prov_dv);
+        let start = self.cur;
         let stepping = last > self.st.step;
         if stepping {
-            self.backup.copy_from(&self.cur);
-        }
-        while self.st.step < last {
-            self.grid_step();
+            self.cur = self.grid_steps_to(last);
+            let ext = kernel::finish(self.kernel, &self.lats[self.cur]);
+            self.track(ext, self.grid_time());
+            if !ext.finite {
+                return Err(self.roll_back(start, saved_scalars, saved_outputs, h));
+            }
         }
         self.st.time = target;
         self.update_outputs();
-
-        let finite = self.outputs_finite() && (!stepping || self.cur.is_finite(self.kernel));
-        if !finite {
-            if stepping {
-                std::mem::swap(&mut self.cur, &mut self.backup);
-            }
-            self.st = saved_scalars;
-            (self.outputs, self.rates) = saved_outputs;
-            return Err(StepError::NonFinite(format!(
-                "the step from t = {} s by {h} s would make the solution non-finite; \
-                 the state is kept at t = {} s",
-                saved_scalars.time, saved_scalars.time
-            )));
+        if !self.outputs_finite() {
+            return Err(self.roll_back(start, saved_scalars, saved_outputs, h));
         }
         Ok(())
     }
 
+    /// Restores the state at the start of a communication step that failed.
+    fn roll_back(
+        &mut self,
+        start: usize,
+        saved: Scalars,
+        outputs: ((f64, f64), f64, f64),
+        h: f64,
+    ) -> StepError {
+        self.cur = start;
+        self.st = saved;
+        (self.head, self.theta, self.prov_dv) = outputs;
+        self.lazy = OnceCell::new();
+        StepError::NonFinite(format!(
+            "the step from t = {} s by {h} s would make the solution non-finite; \
+             the state is kept at t = {} s",
+            saved.time, saved.time
+        ))
+    }
+
+    /// Head acceleration at the current time, in m/s2 (the same as in [`Rod::outputs`], without
+    /// computing the others).
+    pub fn head_acceleration(&self) -> f64 {
+        self.head.0
+    }
+
     /// Outputs at the current time.
     pub fn outputs(&self) -> &Outputs {
-        &self.outputs
+        &self.lazy_outputs().0
     }
 
     /// First time derivatives of the outputs at the current time (the slope of the
     /// interpolation between grid times).
     pub fn output_rates(&self) -> &Outputs {
-        &self.rates
+        &self.lazy_outputs().1
     }
 
     /// Running extremes since the last reset.
@@ -452,19 +571,36 @@ impl Rod {
         self.st.max_abs_stress / self.params.youngs_modulus
     }
 
+    /// The committed lattice.
+    fn lat(&self) -> &Lattice {
+        &self.lats[self.cur]
+    }
+
+    /// `p` of one pair at every node.
+    fn p_profile(&self, u: &[f64], d: &[f64]) -> Vec<f64> {
+        let c = &self.grid.coeffs;
+        u.iter().zip(d).map(|(&u, &d)| c.p(u, d)).collect()
+    }
+
+    /// `q` of one pair at every node.
+    fn q_profile(&self, u: &[f64], d: &[f64]) -> Vec<f64> {
+        let c = &self.grid.coeffs;
+        u.iter().zip(d).map(|(&u, &d)| c.q(u, d)).collect()
+    }
+
     /// Nodal stresses `sigma(i dx)` at the last grid time, in Pa.
-    pub fn stress_profile(&self) -> &[f64] {
-        &self.cur.sig
+    pub fn stress_profile(&self) -> Vec<f64> {
+        self.q_profile(&self.lat().u2, &self.lat().d2)
     }
 
     /// Nodal accelerations at the last grid time, in m/s2.
-    pub fn acceleration_profile(&self) -> &[f64] {
-        &self.cur.a
+    pub fn acceleration_profile(&self) -> Vec<f64> {
+        self.p_profile(&self.lat().u1, &self.lat().d1)
     }
 
     /// Nodal stress rates at the last grid time, in Pa/s.
-    pub fn stress_rate_profile(&self) -> &[f64] {
-        &self.cur.s
+    pub fn stress_rate_profile(&self) -> Vec<f64> {
+        self.q_profile(&self.lat().u1, &self.lat().d1)
     }
 
     /// Copies the whole state (and the parameters) of `other`; no allocation when both have the
@@ -472,14 +608,19 @@ impl Rod {
     pub fn copy_state_from(&mut self, other: &Rod) {
         self.params = other.params;
         self.grid = other.grid;
-        self.cur.copy_from(&other.cur);
+        let (cur, nodes) = (self.cur, self.grid.nodes);
+        for (i, lat) in self.lats.iter_mut().enumerate() {
+            if i == cur || lat.u1.len() != nodes {
+                lat.copy_from(other.lat());
+            }
+        }
         self.st = other.st;
-        self.kinks.clear();
-        self.kinks.extend(other.kinks.iter().copied());
-        self.outputs = other.outputs;
-        self.rates = other.rates;
+        self.kinks.clone_from(&other.kinks);
+        self.head = other.head;
+        self.theta = other.theta;
+        self.prov_dv = other.prov_dv;
+        self.lazy = other.lazy.clone();
     }
-
     /// Remembers the corner that a new input makes with the continuation of the old one, when it
     /// is large enough to show in the head acceleration between grid times.
     fn record_kink(&mut self, theta: f64, value: f64, derivative: f64) {
@@ -492,22 +633,19 @@ impl Rod {
         let mut slope = derivative - self.st.slope;
         // Hosts often set the value and then its derivative at the same communication point:
         // both changes make one corner.
-        if let Some(last) = self.kinks.back() {
+        if let Some(last) = self.kinks.list.back() {
             if last.t == t {
                 jump += last.jump;
                 slope += last.slope;
-                self.kinks.pop_back();
+                self.kinks.list.pop_back();
             }
         }
         let scale = value.abs().max(self.st.input_at(self.st.time).abs());
         if jump.abs() + slope.abs() * self.grid.dt <= 1e-12 * scale {
             return;
         }
-        if self.kinks.len() == KINKS {
-            self.kinks.pop_front();
-        }
         self.kinks
-            .push_back(Kink::new(t, jump, slope, self.params.wave_travel_time()));
+            .push(Kink::new(t, jump, slope, self.params.wave_travel_time()));
     }
 
     /// The head acceleration between grid times is interpolated linearly, which would cut the
@@ -519,31 +657,36 @@ impl Rod {
     /// difference between a kinked and a straight line. Returns the corrections of the value and
     /// of its rate at the communication time.
     fn kink_correction(&mut self, theta: f64) -> (f64, f64) {
-        if theta == 0.0 || self.kinks.is_empty() {
-            return (0.0, 0.0);
-        }
         let dt = self.grid.dt;
         let (tm, tn) = (self.grid_time(), self.grid.grid_time(self.st.step + 1));
+        let eps = SNAP * dt;
+        // No arrival is due before the next grid time (and none has passed unnoticed).
+        if theta == 0.0 || self.kinks.due >= tn - eps {
+            return (0.0, 0.0);
+        }
         let t = self.st.time;
         let tau = self.params.wave_travel_time();
         let alpha = 0.5 * self.params.youngs_modulus * self.params.fluidity();
-        let eps = SNAP * dt;
         let (mut value, mut rate) = (0.0, 0.0);
-        for k in self.kinks.iter_mut() {
+        // Corners whose front has decayed below any effect on the head are forgotten.
+        self.kinks.list.retain(|k| {
+            k.next >= tm - eps || {
+                let (j, _) = first_arrival(k.t, tm - eps, tau);
+                alpha * (2.0 * j + 1.0) * tau < FORGET
+            }
+        });
+        let mut due = f64::INFINITY;
+        for k in self.kinks.list.iter_mut() {
             // The first arrival at or after tm. One exactly at tm counts: the grid value there is
             // the left limit of a jump (the lattice carries a front at its old value), so the
             // interval after it still needs the jump. The cached arrival stays valid until the
             // grid passes it, so most steps only compare.
-            if k.next >= tm - eps {
-                if k.next >= tn - eps {
-                    continue;
-                }
-            } else {
-                let (j, ta) = first_arrival(k.t, tm - eps, tau);
-                (k.j, k.next) = (j, ta);
-                if ta >= tn - eps {
-                    continue;
-                }
+            if k.next < tm - eps {
+                (k.j, k.next) = first_arrival(k.t, tm - eps, tau);
+            }
+            due = due.min(k.next);
+            if k.next >= tn - eps {
+                continue;
             }
             let (j, ta) = (k.j, k.next);
             let delay = (2.0 * j + 1.0) * tau;
@@ -556,6 +699,7 @@ impl Rod {
             value += jump * (h - theta) + slope * ((t - ta).max(0.0) - theta * (tn - ta));
             rate += -jump / dt + slope * (h - (tn - ta) / dt);
         }
+        self.kinks.due = due;
         (value, rate)
     }
 
@@ -576,27 +720,7 @@ impl Rod {
     /// Exact increment `V(t) - V(grid time)` of the base velocity for `t` in
     /// `[grid time, next grid time]`, integrating the linear input of the current segment.
     fn base_increment(&self, t: f64) -> f64 {
-        let tg = self.grid_time();
-        let (start, dv0) = if self.st.seg_t0 > tg {
-            (self.st.seg_t0, self.st.seg_dv0)
-        } else {
-            (tg, 0.0)
-        };
-        if t <= start {
-            return dv0;
-        }
-        dv0 + (t - start) * 0.5 * (self.st.input_at(start) + self.st.input_at(t))
-    }
-
-    /// Adds `dv` to the base velocity (Knuth's two-sum, then renormalised).
-    fn accumulate_base_velocity(&mut self, dv: f64) {
-        let (hi, lo) = (self.st.base_v, self.st.base_v_lo);
-        let s = hi + dv;
-        let bb = s - hi;
-        let lo = lo + ((hi - (s - bb)) + (dv - bb));
-        let hi2 = s + lo;
-        self.st.base_v = hi2;
-        self.st.base_v_lo = lo - (hi2 - s);
+        self.st.increment(self.grid_time(), t)
     }
 
     /// Base velocity `v(0)` at the last grid time, in m/s.
@@ -605,47 +729,91 @@ impl Rod {
     }
 
     /// Nodal velocities relative to the base, `v(x) - v(0)`, at the last grid time, in m/s.
-    pub fn relative_velocity_profile(&self) -> &[f64] {
-        &self.cur.w
+    pub fn relative_velocity_profile(&self) -> Vec<f64> {
+        self.p_profile(&self.lat().u2, &self.lat().d2)
     }
 
-    /// Commits one internal step.
-    fn grid_step(&mut self) {
-        let t_new = self.grid.grid_time(self.st.step + 1);
-        let base_a = self.st.input_at(t_new);
-        let dv = self.base_increment(t_new);
-        let n = self.grid.nodes - 1;
-        // v(0) - v(L) = -w(L).
-        let old_rel = -self.cur.w[n];
-        let ext = kernel::step(self.kernel, &self.grid.coeffs, &mut self.cur, base_a, dv);
-        self.st.step += 1;
-        self.accumulate_base_velocity(dv);
+    /// Runs the internal steps up to grid step `last` from the committed lattice into the two
+    /// others (the committed one stays intact for a rollback); returns the lattice reached. The
+    /// peaks follow every lattice but the last (see [`Rod::track`]).
+    fn grid_steps_to(&mut self, last: u64) -> usize {
+        let Rod {
+            lats,
+            st,
+            grid,
+            kernel,
+            cur,
+            params,
+            ..
+        } = self;
+        let s0 = st.step;
+        let order = kernel::Order::new(*cur, last - s0);
+        let seg = *st;
+        let grid = *grid;
+        let t = |k: u64| grid.grid_time(s0 + k);
+        let peaks = &mut st.peaks;
+        kernel::run_acceleration(
+            *kernel,
+            &grid.coeffs,
+            lats,
+            order,
+            |k| seg.input_at(t(k + 1)),
+            |k, head| {
+                if head > peaks.head_acceleration {
+                    peaks.head_acceleration = head;
+                    peaks.head_acceleration_time = t(k + 1);
+                }
+            },
+        );
+        let mut tracking = kernel::Tracking {
+            beta: grid.coeffs.beta,
+            peak: st.peaks.compressive_stress,
+            max_abs: st.max_abs_stress,
+            found: None,
+        };
+        let half_dt = 0.5 * grid.dt;
+        kernel::run_velocity(
+            *kernel,
+            &grid.coeffs,
+            lats,
+            order,
+            |k| seg.increment(t(k), t(k + 1)),
+            |dv, before, after| {
+                st.step += 1;
+                st.accumulate_base_velocity(dv);
+                st.compression += half_dt * (before + after);
+            },
+            &mut tracking,
+        );
+        if let Some((node, k)) = tracking.found {
+            let pk = &mut st.peaks;
+            pk.compressive_stress = tracking.peak;
+            pk.compressive_stress_position = node_position(&grid, params, node);
+            pk.compressive_stress_time = t(k);
+        }
+        st.max_abs_stress = tracking.max_abs;
+        order.last()
+    }
 
-        let new_rel = -self.cur.w[n];
-        self.st.compression += 0.5 * self.grid.dt * (old_rel + new_rel);
-        let head = self.cur.a[n];
-        let min_position = self.node_position(ext.min_node);
-        let pk = &mut self.st.peaks;
-        if head > pk.head_acceleration {
-            pk.head_acceleration = head;
-            pk.head_acceleration_time = t_new;
+    /// Folds the stress extremes of the committed lattice, at grid time `t`, into the peaks.
+    fn track(&mut self, ext: kernel::Extremes, t: f64) {
+        self.track_in(self.cur, ext, t);
+    }
+
+    fn track_in(&mut self, lat: usize, ext: kernel::Extremes, t: f64) {
+        let beta = self.grid.coeffs.beta;
+        let (min, max) = (beta * ext.min, beta * ext.max);
+        if min < self.st.peaks.compressive_stress {
+            let node = kernel::node_of(&self.lats[lat], ext.min);
+            let position = node_position(&self.grid, &self.params, node);
+            let pk = &mut self.st.peaks;
+            pk.compressive_stress = min;
+            pk.compressive_stress_position = position;
+            pk.compressive_stress_time = t;
         }
-        if ext.min < pk.compressive_stress {
-            pk.compressive_stress = ext.min;
-            pk.compressive_stress_position = min_position;
-            pk.compressive_stress_time = t_new;
-        }
-        let abs = ext.max.max(-ext.min);
+        let abs = max.max(-min);
         if abs > self.st.max_abs_stress {
             self.st.max_abs_stress = abs;
-        }
-    }
-
-    fn node_position(&self, node: usize) -> f64 {
-        if node + 1 == self.grid.nodes {
-            self.params.length
-        } else {
-            node as f64 * self.grid.dx
         }
     }
 
@@ -653,51 +821,77 @@ impl Rod {
     /// the base velocity's provisional increment `dv` (the kernel's formulas, for one node).
     fn provisional_stress(&self, i: usize, dv: f64) -> f64 {
         let n = self.grid.nodes - 1;
-        let (c, v, s) = (&self.grid.coeffs, &self.cur.w, &self.cur.sig);
+        let (c, lat) = (&self.grid.coeffs, self.lat());
+        let (u, d) = (&lat.u2, &lat.d2);
         if i == 0 {
-            c.base_q(dv, v[1], s[1])
+            // The incoming u'[0] (before the shift) against the base's p = dv.
+            2.0 * c.beta * (c.leftward(u[1], d[1]) - dv)
         } else if i == n {
             0.0
         } else {
-            c.interior_q(v[i - 1], v[i + 1], s[i - 1], s[i + 1])
+            c.beta * (c.leftward(u[i + 1], d[i + 1]) - c.rightward(u[i - 1], d[i - 1]))
         }
     }
 
-    /// Outputs and their rates at the communication time, and the peaks there.
+    /// The head acceleration and its rate at the communication time (every step: hosts read it,
+    /// and its peak is tracked between grid times too); the other outputs wait until asked for.
     fn update_outputs(&mut self) {
         let n = self.grid.nodes - 1;
         let (_, theta) = self.position(self.st.time);
         let (kink, kink_rate) = self.kink_correction(theta);
         let c = self.grid.coeffs;
-        let cur = &self.cur;
+        let lat = &self.lats[self.cur];
+        let grid = lat.d1[n];
+        let prov = c.rightward(lat.u1[n - 1], lat.d1[n - 1]);
+        let value = if theta == 0.0 {
+            grid
+        } else {
+            (1.0 - theta) * grid + theta * prov + kink
+        };
+        let rate = (prov - grid) / self.grid.dt + kink_rate;
+        self.theta = theta;
+        self.prov_dv = self.base_increment(self.grid.grid_time(self.st.step + 1));
+        self.head = (value, rate);
+        self.lazy = OnceCell::new();
+        if theta > 0.0 && value > self.st.peaks.head_acceleration {
+            self.st.peaks.head_acceleration = value;
+            self.st.peaks.head_acceleration_time = self.st.time;
+        }
+    }
 
+    /// All outputs and their rates at the communication time: linear in time between the
+    /// committed grid time and a provisional next one (the head acceleration from
+    /// `update_outputs`, with its kink correction).
+    fn compute_outputs(&self) -> (Outputs, Outputs) {
+        let n = self.grid.nodes - 1;
+        let theta = self.theta;
+        let c = self.grid.coeffs;
+        let lat = self.lat();
+        let head_w = lat.d2[n];
         // Values at the committed grid time.
         let mut grid = Outputs {
-            head_acceleration: cur.a[n],
-            head_velocity: self.st.base_v + cur.w[n],
+            head_acceleration: self.head.0,
+            head_velocity: self.st.base_v + head_w,
             stress: [0.0; STATIONS],
             compression: self.st.compression,
         };
-        // Provisional values one grid step later, from the current input extrapolated.
-        let t_next = self.grid.grid_time(self.st.step + 1);
-        let dv = self.base_increment(t_next);
-        let head_w = c.head_p(cur.w[n - 1], cur.sig[n - 1]) - dv;
+        // Provisional values one grid step later, from the input at the communication time
+        // extrapolated.
+        let dv = self.prov_dv;
+        let next_w = c.rightward(lat.u2[n - 1], lat.d2[n - 1]) - dv;
         let mut prov = Outputs {
-            head_acceleration: c.head_p(cur.a[n - 1], cur.s[n - 1]),
-            head_velocity: (self.st.base_v + dv) + head_w,
+            head_acceleration: self.head.0,
+            head_velocity: (self.st.base_v + dv) + next_w,
             stress: [0.0; STATIONS],
-            compression: self.st.compression + 0.5 * self.grid.dt * (-cur.w[n] - head_w),
+            compression: self.st.compression + 0.5 * self.grid.dt * (-head_w - next_w),
         };
-        for j in 0..STATIONS {
-            // Station x = j L / 10 sits at node coordinate j N / 10, in exact integer arithmetic.
-            let num = j * n;
-            let (i0, rem) = (num / (STATIONS - 1), num % (STATIONS - 1));
-            let w = rem as f64 / (STATIONS - 1) as f64;
-            if rem == 0 {
-                grid.stress[j] = cur.sig[i0];
+        for (j, &(i0, w)) in self.grid.stations.iter().enumerate() {
+            if w == 0.0 {
+                grid.stress[j] = c.q(lat.u2[i0], lat.d2[i0]);
                 prov.stress[j] = self.provisional_stress(i0, dv);
             } else {
-                grid.stress[j] = (1.0 - w) * cur.sig[i0] + w * cur.sig[i0 + 1];
+                grid.stress[j] = (1.0 - w) * c.q(lat.u2[i0], lat.d2[i0])
+                    + w * c.q(lat.u2[i0 + 1], lat.d2[i0 + 1]);
                 prov.stress[j] = (1.0 - w) * self.provisional_stress(i0, dv)
                     + w * self.provisional_stress(i0 + 1, dv);
             }
@@ -706,54 +900,50 @@ impl Rod {
         let inv_dt = 1.0 / self.grid.dt;
         let lerp = |g: f64, p: f64| (1.0 - theta) * g + theta * p;
         let rate = |g: f64, p: f64| (p - g) * inv_dt;
-        let mut out = Outputs::default();
-        let mut rates = Outputs::default();
-        out.head_acceleration = lerp(grid.head_acceleration, prov.head_acceleration) + kink;
-        rates.head_acceleration = rate(grid.head_acceleration, prov.head_acceleration) + kink_rate;
-        out.head_velocity = lerp(grid.head_velocity, prov.head_velocity);
+        let mut out = grid;
+        let mut rates = Outputs {
+            head_acceleration: self.head.1,
+            ..Outputs::default()
+        };
+        if theta > 0.0 {
+            out.head_velocity = lerp(grid.head_velocity, prov.head_velocity);
+            out.compression = lerp(grid.compression, prov.compression);
+            for j in 0..STATIONS {
+                out.stress[j] = lerp(grid.stress[j], prov.stress[j]);
+            }
+        }
         rates.head_velocity = rate(grid.head_velocity, prov.head_velocity);
-        out.compression = lerp(grid.compression, prov.compression);
         rates.compression = rate(grid.compression, prov.compression);
         for j in 0..STATIONS {
-            out.stress[j] = lerp(grid.stress[j], prov.stress[j]);
             rates.stress[j] = rate(grid.stress[j], prov.stress[j]);
         }
-        if theta == 0.0 {
-            out = grid;
-        }
-        self.outputs = out;
-        self.rates = rates;
-
-        // Between grid times the interpolated outputs are extremes candidates too.
-        if theta > 0.0 {
-            let t = self.st.time;
-            let pk = &mut self.st.peaks;
-            if out.head_acceleration > pk.head_acceleration {
-                pk.head_acceleration = out.head_acceleration;
-                pk.head_acceleration_time = t;
-            }
-            for (j, &s) in out.stress.iter().enumerate() {
-                if s < pk.compressive_stress {
-                    pk.compressive_stress = s;
-                    pk.compressive_stress_position =
-                        self.params.length * j as f64 / (STATIONS - 1) as f64;
-                    pk.compressive_stress_time = t;
-                }
-                if s.abs() > self.st.max_abs_stress {
-                    self.st.max_abs_stress = s.abs();
-                }
-            }
-        }
+        (out, rates)
     }
 
+    /// The outputs and rates, computed on first use after a change.
+    fn lazy_outputs(&self) -> &(Outputs, Outputs) {
+        self.lazy.get_or_init(|| self.compute_outputs())
+    }
+
+    /// Whether the outputs computed every step, and the scalars the others come from, are
+    /// finite (the lattice is checked by `kernel::finish`).
     fn outputs_finite(&self) -> bool {
-        let o = &self.outputs;
-        let r = &self.rates;
-        [o, r].iter().all(|x| {
-            x.head_acceleration.is_finite()
-                && x.head_velocity.is_finite()
-                && x.compression.is_finite()
-                && x.stress.iter().all(|s| s.is_finite())
-        })
+        [
+            self.head.0,
+            self.head.1,
+            self.st.base_v,
+            self.st.compression,
+        ]
+        .iter()
+        .all(|x| x.is_finite())
+    }
+}
+
+/// Position in m of node `node` (the head exactly at the length).
+fn node_position(grid: &Grid, params: &RodParams, node: usize) -> f64 {
+    if node + 1 == grid.nodes {
+        params.length
+    } else {
+        node as f64 * grid.dx
     }
 }

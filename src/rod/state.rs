@@ -1,12 +1,16 @@
 //! The rod's state as bytes, for FMU states that outlive the process.
 //!
 //! Layout (little endian): the parameters, the scalar state, the outputs and their rates, the
-//! four nodal arrays, then the remembered input corners (a count, then `t`, jump, slope each). The caller (the FMU instance) adds a version and a checksum around it; here
+//! four nodal arrays (the kernel's node variables `u1, d1, u2, d2`, so that a restored state
+//! continues bit for bit), then the remembered input corners (a count, then `t`, jump, slope each). The caller (the FMU instance) adds a version and a checksum around it; here
 //! every read is bounds-checked and every decoded value is validated before anything is changed,
 //! so a truncated or foreign byte string leaves the rod untouched.
 
 use super::kernel::Lattice;
-use super::{Grid, Kink, Material, Outputs, Peaks, Rod, RodParams, Scalars, KINKS, STATIONS};
+use super::{
+    Corners, Grid, Kink, Material, Outputs, Peaks, Rod, RodParams, Scalars, KINKS, STATIONS,
+};
+use std::cell::OnceCell;
 use std::collections::VecDeque;
 use std::fmt;
 
@@ -114,15 +118,16 @@ impl Rod {
         ] {
             put_f64(out, x);
         }
-        put_outputs(out, &self.outputs);
-        put_outputs(out, &self.rates);
-        for arr in [&self.cur.a, &self.cur.s, &self.cur.w, &self.cur.sig] {
+        let (outputs, rates) = self.lazy_outputs();
+        put_outputs(out, outputs);
+        put_outputs(out, rates);
+        for arr in self.lat().arrays() {
             for &x in arr.iter() {
                 put_f64(out, x);
             }
         }
-        out.extend_from_slice(&(self.kinks.len() as u64).to_le_bytes());
-        for k in &self.kinks {
+        out.extend_from_slice(&(self.kinks.list.len() as u64).to_le_bytes());
+        for k in &self.kinks.list {
             for x in [k.t, k.jump, k.slope] {
                 put_f64(out, x);
             }
@@ -219,7 +224,7 @@ impl Rod {
         let rates = r.outputs()?;
         let nodes = self.grid.nodes;
         let mut lat = Lattice::at_rest(nodes);
-        for arr in [&mut lat.a, &mut lat.s, &mut lat.w, &mut lat.sig] {
+        for arr in lat.arrays_mut() {
             for x in arr.iter_mut() {
                 *x = r.f64()?;
             }
@@ -236,7 +241,7 @@ impl Rod {
             }
             corners.push_back(k);
         }
-        if !(f.iter().all(|x| x.is_finite()) && lat.is_finite(super::Kernel::Portable)) {
+        if !(f.iter().all(|x| x.is_finite()) && lat.is_finite()) {
             return Err(StateError("rod state holds non-finite numbers".into()));
         }
         let grid = Grid::new(&params);
@@ -249,11 +254,13 @@ impl Rod {
 
         self.params = params;
         self.grid = grid;
-        self.cur = lat;
+        self.lats[self.cur] = lat;
         self.st = st;
-        self.kinks = corners;
-        self.outputs = outputs;
-        self.rates = rates;
+        self.kinks = Corners::from_list(corners);
+        self.theta = self.position(st.time).1;
+        self.prov_dv = self.base_increment(self.grid.grid_time(st.step + 1));
+        self.head = (outputs.head_acceleration, rates.head_acceleration);
+        self.lazy = OnceCell::from((outputs, rates));
         Ok(())
     }
 }
