@@ -57,14 +57,14 @@ fn main() {
             };
             let steps = (budget / f64::from(cells + 1)).max(100.0) as u64;
             let portable = ns_per_cell_update(params, Kernel::Portable, steps, reps);
-            let avx2 = if Kernel::detect() == Kernel::Avx2 {
-                format!(
-                    "{:10.3}",
-                    ns_per_cell_update(params, Kernel::Avx2, steps, reps)
-                )
-            } else {
-                format!("{:>10}", "n/a")
+            let column = |kernel: Kernel| {
+                if kernel <= Kernel::detect() {
+                    format!("{:10.3}", ns_per_cell_update(params, kernel, steps, reps))
+                } else {
+                    format!("{:>10}", "n/a")
+                }
             };
+            let avx2 = column(Kernel::Avx2);
             println!(
                 "{cells:>7} {:>9} {portable:10.3} {avx2}",
                 format!("{material:?}")

@@ -25,8 +25,8 @@ pub const STRAIN_LIMIT: f64 = 0.1;
 pub const RESOLUTION_FRACTION: f64 = 0.1;
 
 /// Version of the byte layout of [`SpineModel::encode_state`] (2: cross-section area and the DRI
-/// model's state added).
-const STATE_VERSION: u8 = 2;
+/// model's state added; 3: the rod's lattice as the kernel's node variables).
+const STATE_VERSION: u8 = 3;
 
 /// Checks a cross-section area alone.
 fn check_area(area: f64) -> Result<(), String> {

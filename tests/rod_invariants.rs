@@ -320,37 +320,45 @@ fn twice_the_input_gives_exactly_twice_the_response() {
 }
 
 #[test]
-fn portable_and_avx2_kernels_are_bit_identical() {
-    if Kernel::detect() != Kernel::Avx2 {
+fn every_compiled_kernel_gives_the_portable_bits() {
+    let kernels: Vec<Kernel> = [Kernel::Avx2]
+        .into_iter()
+        .filter(|&k| k <= Kernel::detect())
+        .collect();
+    if kernels.is_empty() {
         eprintln!("no AVX2 on this CPU: only the portable kernel exists");
         return;
     }
     let g = PiecewiseLinear::new(vec![(0.0, 0.0), (0.017, 50.0), (0.03, 20.0), (0.06, 60.0)]);
-    // Every remainder of the 4-lane groups, tiny rods and the default.
-    for cells in (1..=14).chain([33, 100, 1001]) {
+    // Every remainder of the 8-lane chunks (the last chunk overlaps the one before), rods
+    // shorter than a chunk, and the default.
+    for cells in (1..=19).chain([33, 100, 1001]) {
         let p = paper(Material::Maxwell, cells);
         let dt = p.internal_step_size();
-        let mut rods = [Rod::new(p).unwrap(), Rod::new(p).unwrap()];
-        rods[0].set_kernel(Kernel::Portable);
-        rods[1].set_kernel(Kernel::Avx2);
-        assert_eq!(rods[1].kernel(), Kernel::Avx2);
-        for rod in rods.iter_mut() {
-            step_to(rod, &g, 0.1, 2.7 * dt, |_| {});
-        }
-        let [a, b] = &rods;
-        assert_eq!(a.outputs(), b.outputs(), "cells {cells}");
-        assert_eq!(a.output_rates(), b.output_rates(), "cells {cells}");
-        assert_eq!(a.peaks(), b.peaks(), "cells {cells}");
-        for (x, y) in [
-            (a.stress_profile(), b.stress_profile()),
-            (a.relative_velocity_profile(), b.relative_velocity_profile()),
-            (a.acceleration_profile(), b.acceleration_profile()),
-            (a.stress_rate_profile(), b.stress_rate_profile()),
-        ] {
-            assert!(
-                x.iter().zip(y).all(|(u, v)| u.to_bits() == v.to_bits()),
-                "cells {cells}"
-            );
+        let mut reference = Rod::new(p).unwrap();
+        reference.set_kernel(Kernel::Portable);
+        step_to(&mut reference, &g, 0.1, 2.7 * dt, |_| {});
+        for &kernel in &kernels {
+            let mut rod = Rod::new(p).unwrap();
+            rod.set_kernel(kernel);
+            assert_eq!(rod.kernel(), kernel);
+            step_to(&mut rod, &g, 0.1, 2.7 * dt, |_| {});
+            let (a, b) = (&reference, &rod);
+            let what = format!("{kernel:?}, cells {cells}");
+            assert_eq!(a.outputs(), b.outputs(), "{what}");
+            assert_eq!(a.output_rates(), b.output_rates(), "{what}");
+            assert_eq!(a.peaks(), b.peaks(), "{what}");
+            for (x, y) in [
+                (a.stress_profile(), b.stress_profile()),
+                (a.relative_velocity_profile(), b.relative_velocity_profile()),
+                (a.acceleration_profile(), b.acceleration_profile()),
+                (a.stress_rate_profile(), b.stress_rate_profile()),
+            ] {
+                assert!(
+                    x.iter().zip(y).all(|(u, v)| u.to_bits() == v.to_bits()),
+                    "{what}"
+                );
+            }
         }
     }
 }

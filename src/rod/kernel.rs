@@ -178,12 +178,14 @@ pub(crate) struct Extremes {
     pub finite: bool,
 }
 
-/// Which compiled variant of the lattice update runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Which compiled variant of the lattice update runs. Both give identical bits. (An AVX-512
+/// variant was tried: 8 % faster in a tight loop, but slower in a Python host's step loop, where
+/// each step is a short burst of vector work between long stretches of interpreter code.)
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Kernel {
     /// Baseline x86-64 (SSE2) or whatever the target offers by default.
     Portable,
-    /// The same code compiled with AVX2 enabled (no FMA), chosen when the CPU has it.
+    /// Four lanes per instruction (AVX2, no FMA), when the CPU has it.
     Avx2,
 }
 
@@ -199,15 +201,9 @@ impl Kernel {
         Kernel::Portable
     }
 
-    fn avx2(self) -> bool {
-        #[cfg(target_arch = "x86_64")]
-        {
-            self == Kernel::Avx2 && std::arch::is_x86_feature_detected!("avx2")
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        {
-            false
-        }
+    /// `self`, or the fastest variant below it that this CPU runs.
+    pub fn supported(self) -> Kernel {
+        self.min(Kernel::detect())
     }
 }
 
@@ -302,13 +298,12 @@ pub(crate) fn run_acceleration(
     base_a: impl Fn(u64) -> f64,
     head: impl FnMut(u64, f64),
 ) {
-    #[cfg(target_arch = "x86_64")]
-    if kernel.avx2() {
-        // SAFETY: `avx2()` just checked that this CPU supports AVX2, the only feature enabled.
-        return unsafe { avx2::run_acceleration(c, lats, order, base_a, head) };
+    match kernel.supported() {
+        // SAFETY: `supported()` just checked that this CPU has AVX2, the one feature enabled.
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx2 => unsafe { avx2::run_acceleration(c, lats, order, base_a, head) },
+        _ => portable_acceleration(c, lats, order, base_a, head),
     }
-    let _ = kernel;
-    run_acceleration_impl::<false>(c, lats, order, base_a, head);
 }
 
 /// Runs the velocity pair's `steps` internal steps: `dv(k)` is the base velocity's increment
@@ -324,17 +319,40 @@ pub(crate) fn run_velocity(
     step: impl FnMut(f64, f64, f64),
     tracking: &mut Tracking,
 ) {
-    #[cfg(target_arch = "x86_64")]
-    if kernel.avx2() {
+    match kernel.supported() {
         // SAFETY: as in `run_acceleration`.
-        return unsafe { avx2::run_velocity(c, lats, order, dv, step, tracking) };
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx2 => unsafe { avx2::run_velocity(c, lats, order, dv, step, tracking) },
+        _ => portable_velocity(c, lats, order, dv, step, tracking),
     }
-    let _ = kernel;
-    run_velocity_impl::<false>(c, lats, order, dv, step, tracking);
+}
+
+// Out of line, so that the fallback does not lengthen the code that runs.
+#[inline(never)]
+fn portable_acceleration(
+    c: &Coeffs,
+    lats: &mut [Lattice; 3],
+    order: Order,
+    base_a: impl Fn(u64) -> f64,
+    head: impl FnMut(u64, f64),
+) {
+    run_acceleration_impl::<PORTABLE>(c, lats, order, base_a, head);
+}
+
+#[inline(never)]
+fn portable_velocity(
+    c: &Coeffs,
+    lats: &mut [Lattice; 3],
+    order: Order,
+    dv: impl Fn(u64) -> f64,
+    step: impl FnMut(f64, f64, f64),
+    tracking: &mut Tracking,
+) {
+    run_velocity_impl::<PORTABLE>(c, lats, order, dv, step, tracking);
 }
 
 #[inline(always)]
-fn run_acceleration_impl<const AVX2: bool>(
+fn run_acceleration_impl<const V: u8>(
     c: &Coeffs,
     lats: &mut [Lattice; 3],
     order: Order,
@@ -346,14 +364,14 @@ fn run_acceleration_impl<const AVX2: bool>(
         let (from, to) = order.at(k);
         let (old, new) = two(lats, from, to);
         let (u, d) = (&mut new.u1, &mut new.d1);
-        sweep::<false, false, AVX2>(c.e, (&old.u1, &old.d1), (u, d), base_a(k), 0.0);
+        sweep::<false, false, V>(c.e, (&old.u1, &old.d1), (u, d), base_a(k), 0.0);
         // At the free head a = u1 = d1.
         head(k, new.d1[n]);
     }
 }
 
 #[inline(always)]
-fn run_velocity_impl<const AVX2: bool>(
+fn run_velocity_impl<const V: u8>(
     c: &Coeffs,
     lats: &mut [Lattice; 3],
     order: Order,
@@ -370,12 +388,10 @@ fn run_velocity_impl<const AVX2: bool>(
         let src = (&old.u2[..], &old.d2[..]);
         // v(0) - v(L) = -w(L); at the free head w = u2 = d2.
         let before = -old.d2[n];
-        if k > 0 {
-            let ext = sweep::<true, true, AVX2>(c.e, src, (u, d), 0.0, shift);
-            tracking.fold(ext, old, k);
-        } else {
-            sweep::<true, false, AVX2>(c.e, src, (u, d), 0.0, shift);
-        }
+        // The start lattice (k = 0) was folded when it was committed; folding it again
+        // changes nothing (the comparisons are strict), and one loop is less code to fetch.
+        let ext = sweep::<true, true, V>(c.e, src, (u, d), 0.0, shift);
+        tracking.fold(ext, old, k);
         step(shift, before, -new.d2[n]);
     }
 }
@@ -387,17 +403,11 @@ pub(crate) fn finish(kernel: Kernel, lat: &Lattice) -> Extremes {
     let mut acc = Acc::EMPTY;
     let mut bad = [0.0; LANES];
     let arrays = [&lat.u1[..], &lat.d1[..], &lat.u2[..], &lat.d2[..]];
-    #[cfg(target_arch = "x86_64")]
-    if kernel.avx2() {
-        // SAFETY: `avx2()` just checked that this CPU supports AVX2, the only feature enabled.
-        unsafe { avx2::finish(arrays, &mut acc, &mut bad) };
-    } else {
-        finish_portable(arrays, &mut acc, &mut bad);
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        let _ = kernel;
-        finish_portable(arrays, &mut acc, &mut bad);
+    match kernel.supported() {
+        // SAFETY: `supported()` just checked that this CPU has AVX2, the one feature enabled.
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx2 => unsafe { avx2::finish(arrays, &mut acc, &mut bad) },
+        _ => finish_portable(arrays, &mut acc, &mut bad),
     }
     let (min, max) = acc.reduce();
     Extremes {
@@ -438,8 +448,12 @@ fn finish_portable(a: [&[f64]; 4], acc: &mut Acc, bad: &mut [f64; LANES]) {
     for_chunks(len, |o| (0..LANES).for_each(|l| node(o + l, l)));
 }
 
-/// Lanes of the per-lane extremes: two vectors of four, for two independent chains.
+/// Lanes of the per-lane extremes: two AVX2 vectors of four, for two independent chains.
 const LANES: usize = 8;
+
+/// The compiled variants, as the const parameter of the generic loops.
+const PORTABLE: u8 = 0;
+const AVX2: u8 = 1;
 
 /// Per-lane running minimum and maximum, reduced in a fixed order, so that every compiled
 /// variant folds the same values in the same way.
@@ -484,7 +498,7 @@ impl Acc {
 /// `d'` right, then the boundaries; `base` is the prescribed `p` at the base after the shift.
 /// With `TRACK`, returns the extremes of the old `u - d`.
 #[inline(always)]
-fn sweep<const SHIFT: bool, const TRACK: bool, const AVX2: bool>(
+fn sweep<const SHIFT: bool, const TRACK: bool, const V: u8>(
     e: f64,
     (ou, od): (&[f64], &[f64]),
     (nu, nd): (&mut [f64], &mut [f64]),
@@ -504,16 +518,13 @@ fn sweep<const SHIFT: bool, const TRACK: bool, const AVX2: bool>(
             left,
             right,
         };
-        #[cfg(target_arch = "x86_64")]
-        if AVX2 {
-            // SAFETY: AVX2 is only true inside the `avx2` module's entry points, which run on
-            // CPUs that were checked to support AVX2.
-            unsafe { avx2::interior::<SHIFT, TRACK>(e, shift, io, &mut acc) };
-        } else {
-            interior::<SHIFT, TRACK>(e, shift, io, &mut acc);
+        match V {
+            // SAFETY: V is AVX2 only inside the `avx2` module's entry points, which run on CPUs
+            // that were checked to have AVX2.
+            #[cfg(target_arch = "x86_64")]
+            AVX2 => unsafe { avx2::interior::<SHIFT, TRACK>(e, shift, io, &mut acc) },
+            _ => interior::<SHIFT, TRACK>(e, shift, io, &mut acc),
         }
-        #[cfg(not(target_arch = "x86_64"))]
-        interior::<SHIFT, TRACK>(e, shift, io, &mut acc);
     }
     // The boundary nodes send one way only: the base to node 1, the head to node n - 1.
     let lower = |v: f64| if SHIFT { v - shift } else { v };
@@ -597,7 +608,7 @@ mod avx2 {
         base_a: impl Fn(u64) -> f64,
         head: impl FnMut(u64, f64),
     ) {
-        super::run_acceleration_impl::<true>(c, lats, order, base_a, head);
+        super::run_acceleration_impl::<{ super::AVX2 }>(c, lats, order, base_a, head);
     }
 
     #[target_feature(enable = "avx2")]
@@ -609,7 +620,7 @@ mod avx2 {
         step: impl FnMut(f64, f64, f64),
         tracking: &mut Tracking,
     ) {
-        super::run_velocity_impl::<true>(c, lats, order, dv, step, tracking);
+        super::run_velocity_impl::<{ super::AVX2 }>(c, lats, order, dv, step, tracking);
     }
 
     #[target_feature(enable = "avx2")]

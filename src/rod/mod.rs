@@ -420,14 +420,10 @@ impl Rod {
         Ok(())
     }
 
-    /// Selects the compiled variant of the update (for tests and benchmarks). Asking for AVX2 on
-    /// a CPU without it keeps the portable variant.
+    /// Selects the compiled variant of the update (for tests and benchmarks). Asking for one
+    /// this CPU does not run gives the fastest that it runs below it.
     pub fn set_kernel(&mut self, kernel: Kernel) {
-        self.kernel = if kernel == Kernel::Avx2 && Kernel::detect() != Kernel::Avx2 {
-            Kernel::Portable
-        } else {
-            kernel
-        };
+        self.kernel = kernel.supported();
     }
 
     /// The compiled variant in use.
@@ -690,7 +686,7 @@ impl Rod {
             }
             let (j, ta) = (k.j, k.next);
             let delay = (2.0 * j + 1.0) * tau;
-            let sign = if j % 2.0 == 0.0 { 2.0 } else { -2.0 };
+            let sign = if (j as u64) % 2 == 0 { 2.0 } else { -2.0 };
             let w = sign * (-alpha * delay).exp();
             let jump = w * k.jump;
             let slope = w * (k.slope + k.jump * alpha * alpha * delay * 0.5);
@@ -708,7 +704,9 @@ impl Rod {
     fn position(&self, t: f64) -> (u64, f64) {
         let r = t / self.grid.dt;
         let tol = SNAP + 8.0 * r.abs() * f64::EPSILON;
-        let m = (r + tol).floor().max(0.0);
+        // Truncation is the floor for the non-negative values that matter (and 0 below), and
+        // needs no call into the maths library on baseline x86-64.
+        let m = ((r + tol) as u64) as f64;
         let theta = r - m;
         if theta.abs() <= tol || theta <= 0.0 {
             (m as u64, 0.0)
