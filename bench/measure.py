@@ -225,10 +225,14 @@ def numpy_step_cost(cells=100, steps=2000, reps=7):
     return median(samples)
 
 
-def fmpy_overhead(dirs, steps=3000, reps=11, numpy_steps=300):
-    """Median CPU seconds per 1 ms step through fmpy's low-level loop at N = 100 for each named
-    unzipped FMU in `dirs` (interleaved repetitions). A name containing 'PythonFMU' runs
-    `numpy_steps` per repetition (it is two orders slower)."""
+def fmpy_overhead(dirs, steps=300, reps=101, numpy_steps=30, pairs=()):
+    """CPU seconds per 1 ms step through fmpy's low-level loop at N = 100 for each named unzipped
+    FMU in `dirs`: the median over `reps` samples of `steps` steps, the FMUs taking turns within
+    every repetition. A name containing 'PythonFMU' runs `numpy_steps` per sample (it is two
+    orders slower). Returns (medians, ratios): for each `(a, b)` in `pairs`, the median over
+    the repetitions of a's sample over b's from the same repetition. Short samples taken in
+    turns see the same state of a shared machine, so the paired ratio is far less noisy than a
+    ratio of medians."""
     slaves = {name: FmpySlave(d, 100) for name, d in dirs.items()}
     for s in slaves.values():
         held_loop(s, 20)
@@ -241,7 +245,9 @@ def fmpy_overhead(dirs, steps=3000, reps=11, numpy_steps=300):
             samples[name].append((cpu() - t0) / n)
     for s in slaves.values():
         s.close()
-    return {name: median(v) for name, v in samples.items()}
+    ratios = {f"{a} / {b}": median([x / y for x, y in zip(samples[a], samples[b])])
+              for a, b in pairs if a in samples and b in samples}
+    return {name: median(v) for name, v in samples.items()}, ratios
 
 
 def fmpy_simulate_overhead(dirs, stop_time=3.0, reps=5):

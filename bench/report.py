@@ -69,9 +69,11 @@ def headline(results):
     for v in ("2.0", "3.0"):
         a, b = f"spine FMI {v}", f"no-op FMI {v}"
         if a in fl and b in fl:
-            r1 = fl[a] / fl[b]
+            # The median of paired ratios (see measure.fmpy_overhead), else that of the medians.
+            r1 = results.get("fmpy_loop_ratio", {}).get(f"{a} / {b}", fl[a] / fl[b])
             r2 = fs[a] / fs[b] if a in fs and b in fs else None
-            meas = f"own step loop {r1:.3f} x ({_fmt_s(fl[a])} vs {_fmt_s(fl[b])} per step)"
+            meas = (f"own step loop {r1:.3f} x (median of paired samples; medians "
+                    f"{_fmt_s(fl[a])} vs {_fmt_s(fl[b])} per step)")
             if r2 is not None:
                 meas += f"; simulate_fmu {r2:.3f} x"
             out.append((f"fmpy, FMI {v}: spine vs no-op FMU per 1 ms step <= 1.1",
@@ -300,6 +302,13 @@ def render(results, img_prefix=""):
     L.append("| --- | ---: | ---: |")
     for k, v in results["fmpy_loop"].items():
         L.append(f"| {k} | {_fmt_s(v)} | {_fmt_s(results['fmpy_simulate'].get(k))} |")
+    paired = results.get("fmpy_loop_ratio", {})
+    if paired:
+        L.append("")
+        L.append("Own loop, spine over no-op, as the median of the ratios of paired samples (each "
+                 "repetition runs 300 steps of every FMU in turn, so both see the same state of "
+                 "a shared machine): " + "; ".join(f"{k}: {v:.3f}" for k, v in paired.items())
+                 + ".")
     oh = host["overhead_ns_per_step"]
     fl = results["fmpy_loop"]
     if "no-op FMI 2.0" in oh and "no-op FMI 2.0" in fl:

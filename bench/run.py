@@ -167,9 +167,9 @@ def main(argv=None):
                                                              reps=3 if quick else 7)
                              for n in (10, 100, 1000)}
     log("fmpy: per-step cost of the spine, the no-op FMU and the PythonFMU peer")
-    results["fmpy_loop"] = measure.fmpy_overhead(dirs, steps=300 if quick else 3000,
-                                                 reps=3 if quick else 11,
-                                                 numpy_steps=30 if quick else 300)
+    pairs = [(f"spine FMI {v}", f"no-op FMI {v}") for v in ("2.0", "3.0")]
+    results["fmpy_loop"], results["fmpy_loop_ratio"] = measure.fmpy_overhead(
+        dirs, steps=300, reps=11 if quick else 101, numpy_steps=30, pairs=pairs)
     results["fmpy_simulate"] = measure.fmpy_simulate_overhead(
         {k: dirs[k] for k in ("spine FMI 2.0", "no-op FMI 2.0", "spine FMI 3.0",
                               "no-op FMI 3.0")},

@@ -212,6 +212,9 @@ impl Dri {
     }
 
     /// The general step: the maximum inside the step, between the monotone pieces of `x'`.
+    /// (Rare: out of line, so that the usual step stays short.)
+    #[cold]
+    #[inline(never)]
     fn advance_searching(&mut self, a0: f64, a1: f64, h: f64, (x1, v1): (f64, f64)) {
         let seg = Segment::new(self.x, self.v, a0, a1);
         let mut best = self.max_x.max(x1);

@@ -352,9 +352,11 @@ impl Model for SpineModel {
     fn validity_warning(&mut self) -> Option<String> {
         let rod = self.rod.as_ref()?;
         let p = rod.params();
-        // The grid must resolve the Maxwell relaxation (README, "Resolution").
+        // The grid must resolve the Maxwell relaxation (README, "Resolution"). Checked after
+        // every step (the viscosity is tunable), so with the rod's own step size rather than a
+        // square root each time.
         let relaxation = p.viscosity / p.youngs_modulus;
-        let dt = p.internal_step_size();
+        let dt = rod.internal_step_size();
         if !self.resolution_warned
             && p.material == Material::Maxwell
             && dt > RESOLUTION_FRACTION * relaxation

@@ -439,6 +439,11 @@ impl Rod {
         self.update_outputs();
     }
 
+    /// The internal step `dt = dx / c` in s.
+    pub fn internal_step_size(&self) -> f64 {
+        self.grid.dt
+    }
+
     /// The communication time in s.
     pub fn time(&self) -> f64 {
         self.st.time
@@ -488,17 +493,9 @@ impl Rod {
 
     /// Advances the communication time by `h` seconds. On error nothing changes.
     pub fn advance(&mut self, h: f64) -> Result<(), StepError> {
-        if !(h.is_finite() && h > 0.0) {
-            return Err(StepError::InvalidStep(format!(
-                "communication step size must be a finite number > 0 s, got {h}"
-            )));
-        }
         let target = self.st.time + h;
-        if !target.is_finite() {
-            return Err(StepError::InvalidStep(format!(
-                "time {} + {h} s is not finite",
-                self.st.time
-            )));
+        if !(h.is_finite() && h > 0.0 && target.is_finite()) {
+            return Err(self.invalid_step(h));
         }
         let (last, _) = self.position(target);
         let saved_scalars = self.st;
@@ -521,7 +518,20 @@ impl Rod {
         Ok(())
     }
 
+    // Error paths out of line: the step that runs stays short.
+    #[cold]
+    #[inline(never)]
+    fn invalid_step(&self, h: f64) -> StepError {
+        StepError::InvalidStep(if h.is_finite() && h > 0.0 {
+            format!("time {} + {h} s is not finite", self.st.time)
+        } else {
+            format!("communication step size must be a finite number > 0 s, got {h}")
+        })
+    }
+
     /// Restores the state at the start of a communication step that failed.
+    #[cold]
+    #[inline(never)]
     fn roll_back(
         &mut self,
         start: usize,
@@ -660,6 +670,14 @@ impl Rod {
         if theta == 0.0 || self.kinks.due >= tn - eps {
             return (0.0, 0.0);
         }
+        self.arrivals(theta, (tm, tn))
+    }
+
+    /// The corrections of [`Rod::kink_correction`] when an arrival may be due.
+    #[inline(never)]
+    fn arrivals(&mut self, theta: f64, (tm, tn): (f64, f64)) -> (f64, f64) {
+        let dt = self.grid.dt;
+        let eps = SNAP * dt;
         let t = self.st.time;
         let tau = self.params.wave_travel_time();
         let alpha = 0.5 * self.params.youngs_modulus * self.params.fluidity();
