@@ -300,39 +300,53 @@ const KINKS: usize = 64;
 /// `exp(-FORGET)`, about 1e-17: it can no longer change the head acceleration.
 const FORGET: f64 = 39.1;
 
-/// The remembered input corners, oldest first, and a lower bound of their next arrivals at the
-/// head (so that a step with none due skips them).
+/// The remembered input corners in the order of their next arrival at the head, so that a
+/// step looks only at the ones that arrive in it (ties keep the order in which they came).
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Corners {
     pub list: VecDeque<Kink>,
-    pub due: f64,
 }
 
 impl Corners {
     fn new() -> Corners {
         Corners {
             list: VecDeque::with_capacity(KINKS),
-            due: f64::INFINITY,
         }
-    }
-
-    pub(crate) fn from_list(list: VecDeque<Kink>) -> Corners {
-        let due = list.iter().map(|k| k.next).fold(f64::INFINITY, f64::min);
-        Corners { list, due }
     }
 
     fn clear(&mut self) {
         self.list.clear();
-        self.due = f64::INFINITY;
+    }
+
+    /// The earliest next arrival.
+    fn due(&self) -> f64 {
+        self.list.front().map_or(f64::INFINITY, |k| k.next)
+    }
+
+    fn insert(&mut self, k: Kink) {
+        let at = self.list.partition_point(|x| x.next <= k.next);
+        self.list.insert(at, k);
     }
 
     /// Remembers a corner; the oldest goes when `KINKS` are remembered.
     fn push(&mut self, k: Kink) {
         if self.list.len() == KINKS {
-            self.list.pop_front();
+            let oldest = (0..self.list.len())
+                .min_by(|&a, &b| self.list[a].t.total_cmp(&self.list[b].t))
+                .unwrap_or(0);
+            self.list.remove(oldest);
         }
-        self.due = self.due.min(k.next);
-        self.list.push_back(k);
+        self.insert(k);
+    }
+
+    /// Takes back the corner recorded at `t` (whose first arrival is `t + travel`).
+    fn take(&mut self, t: f64, travel: f64) -> Option<Kink> {
+        let first = t + travel;
+        let from = self.list.partition_point(|x| x.next < first);
+        let at = (from..self.list.len())
+            .take_while(|&i| self.list[i].next == first)
+            .find(|&i| self.list[i].t == t)?;
+        self.list.remove(at)
     }
 }
 
@@ -639,12 +653,9 @@ impl Rod {
         let mut slope = derivative - self.st.slope;
         // Hosts often set the value and then its derivative at the same communication point:
         // both changes make one corner.
-        if let Some(last) = self.kinks.list.back() {
-            if last.t == t {
-                jump += last.jump;
-                slope += last.slope;
-                self.kinks.list.pop_back();
-            }
+        if let Some(last) = self.kinks.take(t, self.params.wave_travel_time()) {
+            jump += last.jump;
+            slope += last.slope;
         }
         let scale = value.abs().max(self.st.input_at(self.st.time).abs());
         if jump.abs() + slope.abs() * self.grid.dt <= 1e-12 * scale {
@@ -667,7 +678,7 @@ impl Rod {
         let (tm, tn) = (self.grid_time(), self.grid.grid_time(self.st.step + 1));
         let eps = SNAP * dt;
         // No arrival is due before the next grid time (and none has passed unnoticed).
-        if theta == 0.0 || self.kinks.due >= tn - eps {
+        if theta == 0.0 || self.kinks.due() >= tn - eps {
             return (0.0, 0.0);
         }
         self.arrivals(theta, (tm, tn))
@@ -682,38 +693,38 @@ impl Rod {
         let tau = self.params.wave_travel_time();
         let alpha = 0.5 * self.params.youngs_modulus * self.params.fluidity();
         let (mut value, mut rate) = (0.0, 0.0);
-        // Corners whose front has decayed below any effect on the head are forgotten.
-        self.kinks.list.retain(|k| {
-            k.next >= tm - eps || {
-                let (j, _) = first_arrival(k.t, tm - eps, tau);
-                alpha * (2.0 * j + 1.0) * tau < FORGET
+        // The corners the grid has passed are at the front: on to their next arrival, or
+        // forgotten once their front has decayed below any effect on the head.
+        while let Some(k) = self.kinks.list.front() {
+            if k.next >= tm - eps {
+                break;
             }
-        });
-        let mut due = f64::INFINITY;
-        for k in self.kinks.list.iter_mut() {
-            // The first arrival at or after tm. One exactly at tm counts: the grid value there is
-            // the left limit of a jump (the lattice carries a front at its old value), so the
-            // interval after it still needs the jump. The cached arrival stays valid until the
-            // grid passes it, so most steps only compare.
-            if k.next < tm - eps {
+            if let Some(mut k) = self.kinks.list.pop_front() {
                 (k.j, k.next) = first_arrival(k.t, tm - eps, tau);
+                if alpha * (2.0 * k.j + 1.0) * tau < FORGET {
+                    self.kinks.insert(k);
+                }
             }
-            due = due.min(k.next);
-            if k.next >= tn - eps {
-                continue;
-            }
-            let (j, ta) = (k.j, k.next);
-            let delay = (2.0 * j + 1.0) * tau;
-            let sign = if (j as u64) % 2 == 0 { 2.0 } else { -2.0 };
-            let w = sign * (-alpha * delay).exp();
-            let jump = w * k.jump;
-            let slope = w * (k.slope + k.jump * alpha * alpha * delay * 0.5);
-            let after = t > ta;
-            let h = if after { 1.0 } else { 0.0 };
-            value += jump * (h - theta) + slope * ((t - ta).max(0.0) - theta * (tn - ta));
-            rate += -jump / dt + slope * (h - (tn - ta) / dt);
         }
-        self.kinks.due = due;
+        // The first arrival at or after tm. One exactly at tm counts: the grid value there is
+        // the left limit of a jump (the lattice carries a front at its old value), so the
+        // interval after it still needs the jump.
+        let at = Arrival {
+            t,
+            theta,
+            tn,
+            dt,
+            tau,
+            alpha,
+        };
+        for k in self.kinks.list.iter() {
+            if k.next >= tn - eps {
+                break;
+            }
+            let (v, r) = at.correction(k, k.j, k.next);
+            value += v;
+            rate += r;
+        }
         (value, rate)
     }
 
@@ -955,11 +966,142 @@ impl Rod {
     }
 }
 
+/// What the correction for one arrival inside the grid interval `[tm, tn]` depends on.
+struct Arrival {
+    /// Communication time, its fraction `theta` of the interval, the interval's end.
+    t: f64,
+    theta: f64,
+    tn: f64,
+    dt: f64,
+    tau: f64,
+    alpha: f64,
+}
+
+impl Arrival {
+    /// Corrections of the value and the rate for corner `k` arriving for the `j`-th time at
+    /// `ta`: the exact difference between the kinked and the straight line over the interval.
+    fn correction(&self, k: &Kink, j: f64, ta: f64) -> (f64, f64) {
+        let Arrival {
+            t,
+            theta,
+            tn,
+            dt,
+            tau,
+            alpha,
+        } = *self;
+        let delay = (2.0 * j + 1.0) * tau;
+        let sign = if (j as u64) % 2 == 0 { 2.0 } else { -2.0 };
+        let w = sign * (-alpha * delay).exp();
+        let jump = w * k.jump;
+        let slope = w * (k.slope + k.jump * alpha * alpha * delay * 0.5);
+        let h = if t > ta { 1.0 } else { 0.0 };
+        (
+            jump * (h - theta) + slope * ((t - ta).max(0.0) - theta * (tn - ta)),
+            -jump / dt + slope * (h - (tn - ta) / dt),
+        )
+    }
+}
+
 /// Position in m of node `node` (the head exactly at the length).
 fn node_position(grid: &Grid, params: &RodParams, node: usize) -> f64 {
     if node + 1 == grid.nodes {
         params.length
     } else {
         node as f64 * grid.dx
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The corrections from scratch: every remembered corner's first arrival at or after the
+    /// grid time, summed when it falls inside the interval (no cache, no order).
+    fn from_scratch(rod: &Rod) -> (f64, f64) {
+        let (_, theta) = rod.position(rod.st.time);
+        if theta == 0.0 {
+            return (0.0, 0.0);
+        }
+        let dt = rod.grid.dt;
+        let (tm, tn) = (rod.grid_time(), rod.grid.grid_time(rod.st.step + 1));
+        let eps = SNAP * dt;
+        let tau = rod.params.wave_travel_time();
+        let at = Arrival {
+            t: rod.st.time,
+            theta,
+            tn,
+            dt,
+            tau,
+            alpha: 0.5 * rod.params.youngs_modulus * rod.params.fluidity(),
+        };
+        let mut sum = (0.0, 0.0);
+        for k in &rod.kinks.list {
+            let (j, ta) = first_arrival(k.t, tm - eps, tau);
+            if ta < tn - eps {
+                let (v, r) = at.correction(k, j, ta);
+                sum = (sum.0 + v, sum.1 + r);
+            }
+        }
+        sum
+    }
+
+    #[test]
+    fn corners_in_arrival_order_give_the_corrections_from_scratch() {
+        for material in [Material::Elastic, Material::Maxwell] {
+            let p = RodParams {
+                material,
+                cells: 40,
+                ..RodParams::default()
+            };
+            let mut rod = Rod::new(p).unwrap();
+            let h = 0.37 * p.internal_step_size() * 7.0;
+            // An input that changes at every communication point, for longer than KINKS
+            // corners: the oldest are dropped, the others arrive again and again.
+            for step in 0..600 {
+                let t = rod.time();
+                let value = 40.0 * (30.0 * t).sin();
+                rod.set_input(value, 0.0).unwrap();
+                if step % 4 == 0 {
+                    // A host that sets the derivative after the value: one corner.
+                    rod.set_input(value, (step % 3) as f64).unwrap();
+                }
+                rod.advance(h).unwrap();
+                assert!(rod.kinks.list.len() <= KINKS);
+                assert!(rod
+                    .kinks
+                    .list
+                    .iter()
+                    .zip(rod.kinks.list.iter().skip(1))
+                    .all(|(a, b)| a.next <= b.next));
+                let (theta, mut copy) = (rod.theta, rod.clone());
+                let cached = copy.kink_correction(theta);
+                let scratch = from_scratch(&rod);
+                let scale = 1e-12 * (1.0 + cached.0.abs() + scratch.0.abs());
+                assert!(
+                    (cached.0 - scratch.0).abs() <= scale,
+                    "{material:?} step {step}: {cached:?} vs {scratch:?}"
+                );
+                let rate_scale = 1e-12 * (1.0 + cached.1.abs() + scratch.1.abs());
+                assert!(
+                    (cached.1 - scratch.1).abs() <= rate_scale,
+                    "{material:?} {step}"
+                );
+            }
+            // A state with a full list of corners continues bit for bit.
+            let mut bytes = Vec::new();
+            rod.encode_state(&mut bytes);
+            let mut restored = Rod::new(p).unwrap();
+            restored.decode_state(&bytes).unwrap();
+            for step in 0..200 {
+                for r in [&mut rod, &mut restored] {
+                    let t = r.time();
+                    r.set_input(40.0 * (30.0 * t).sin(), (step % 3) as f64)
+                        .unwrap();
+                    r.advance(h).unwrap();
+                }
+                assert_eq!(rod.outputs(), restored.outputs(), "{material:?} {step}");
+                assert_eq!(rod.output_rates(), restored.output_rates());
+            }
+        }
     }
 }

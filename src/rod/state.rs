@@ -2,9 +2,11 @@
 //!
 //! Layout (little endian): the parameters, the scalar state, the outputs and their rates, the
 //! four nodal arrays (the kernel's node variables `u1, d1, u2, d2`, so that a restored state
-//! continues bit for bit), then the remembered input corners (a count, then `t`, jump, slope each). The caller (the FMU instance) adds a version and a checksum around it; here
-//! every read is bounds-checked and every decoded value is validated before anything is changed,
-//! so a truncated or foreign byte string leaves the rod untouched.
+//! continues bit for bit), then the remembered input corners in order of arrival (a count, then
+//! `t`, jump, slope, next arrival and its count `j` each). The caller (the FMU instance) adds a
+//! version and a checksum around it; here every read is bounds-checked and every decoded value
+//! is validated before anything is changed, so a truncated or foreign byte string leaves the rod
+//! untouched.
 
 use super::kernel::Lattice;
 use super::{
@@ -128,7 +130,7 @@ impl Rod {
         }
         out.extend_from_slice(&(self.kinks.list.len() as u64).to_le_bytes());
         for k in &self.kinks.list {
-            for x in [k.t, k.jump, k.slope] {
+            for x in [k.t, k.jump, k.slope, k.next, k.j] {
                 put_f64(out, x);
             }
         }
@@ -188,7 +190,7 @@ impl Rod {
                 bytes.len()
             )));
         }
-        let expected = fixed + 8 + 24 * kinks as usize;
+        let expected = fixed + 8 + 40 * kinks as usize;
         if bytes.len() != expected {
             return Err(StateError(format!(
                 "rod state has {} bytes, expected {expected}",
@@ -233,10 +235,19 @@ impl Rod {
         let mut corners = VecDeque::with_capacity(KINKS);
         for _ in 0..kinks {
             let (t, jump, slope) = (r.f64()?, r.f64()?, r.f64()?);
-            let k = Kink::new(t, jump, slope, params.wave_travel_time());
-            if !(k.t.is_finite() && k.jump.is_finite() && k.slope.is_finite()) {
+            let (next, j) = (r.f64()?, r.f64()?);
+            let mut k = Kink::new(t, jump, slope, params.wave_travel_time());
+            (k.next, k.j) = (next, j);
+            let numbers = [k.t, k.jump, k.slope, k.next, k.j];
+            if !numbers.iter().all(|x| x.is_finite()) {
                 return Err(StateError(
                     "rod state holds non-finite input corners".into(),
+                ));
+            }
+            let ordered = corners.back().map_or(true, |b: &Kink| b.next <= k.next);
+            if !(k.j >= 0.0 && k.j == k.j.floor() && k.j < 9.0e15 && ordered) {
+                return Err(StateError(
+                    "rod state holds input corners out of order or with a bad arrival count".into(),
                 ));
             }
             corners.push_back(k);
@@ -256,7 +267,7 @@ impl Rod {
         self.grid = grid;
         self.lats[self.cur] = lat;
         self.st = st;
-        self.kinks = Corners::from_list(corners);
+        self.kinks = Corners { list: corners };
         self.theta = self.position(st.time).1;
         self.prov_dv = self.base_increment(self.grid.grid_time(st.step + 1));
         self.head = (outputs.head_acceleration, rates.head_acceleration);
