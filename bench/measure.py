@@ -225,6 +225,35 @@ def numpy_step_cost(cells=100, steps=2000, reps=7):
     return median(samples)
 
 
+def numpy_vs_fmu_step(spine_dir, cells=100, steps=400, reps=31):
+    """The numpy peer's CPU per internal step over the spine FMU's, as the median of paired
+    samples in this process: each repetition times `steps` internal steps of numpy, then one
+    `doStep` of the FMU spanning 25 times as many (so the FMI call is a small part of it). The
+    FMU's figure includes its FMI layer and the per-call work, so the ratio is a lower bound
+    for the core's. Returns (ratio, numpy seconds per step, FMU seconds per step), medians."""
+    rod = NumpyRod(cells)
+    rod.set_input(PLATEAU)
+    s = FmpySlave(spine_dir, cells)
+    s.set_input(PLATEAU)
+    fmu_steps = 25 * steps
+    h = fmu_steps * rod.dt
+    s.step(h)
+    ratios, theirs, ours = [], [], []
+    for _ in range(reps):
+        t0 = cpu()
+        for _ in range(steps):
+            rod.grid_step()
+        a = (cpu() - t0) / steps
+        t0 = cpu()
+        s.step(h)
+        b = (cpu() - t0) / fmu_steps
+        ratios.append(a / b)
+        theirs.append(a)
+        ours.append(b)
+    s.close()
+    return median(ratios), median(theirs), median(ours)
+
+
 def fmpy_overhead(dirs, steps=300, reps=101, numpy_steps=30, pairs=()):
     """CPU seconds per 1 ms step through fmpy's low-level loop at N = 100 for each named unzipped
     FMU in `dirs`: the median over `reps` samples of `steps` steps, the FMUs taking turns within

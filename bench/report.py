@@ -79,7 +79,18 @@ def headline(results):
             out.append((f"fmpy, FMI {v}: spine vs no-op FMU per 1 ms step <= 1.1",
                         meas, _met(r1 <= 1.1 and (r2 is None or r2 <= 1.1))))
     ours = core_step_seconds(results, 100)
-    if ours is not None:
+    paired = results.get("numpy_vs_fmu_step")
+    if paired is not None:
+        r = paired["ratio"]
+        meas = (f"{_fmt_s(paired['numpy_seconds'])} vs {_fmt_s(paired['fmu_seconds'])} (the FMU, "
+                f"long doStep calls): {r:.0f} x, median of paired samples in one process")
+        if ours is not None:
+            np100 = results["numpy_step"]["100"]
+            meas += (f"; against the core's own figure: {_fmt_s(np100)} vs {_fmt_s(ours)}: "
+                     f"{np100 / ours:.0f} x (measured apart)")
+        out.append(("numpy method of characteristics, per internal step at N = 100: ours >= 100 x "
+                    "faster", meas, _met(r >= 100)))
+    elif ours is not None:
         np100 = results["numpy_step"]["100"]
         r = np100 / ours
         out.append(("numpy method of characteristics, per internal step at N = 100: ours >= 100 x "

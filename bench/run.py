@@ -166,6 +166,8 @@ def main(argv=None):
     results["numpy_step"] = {str(n): measure.numpy_step_cost(n, steps=300 if quick else 2000,
                                                              reps=3 if quick else 7)
                              for n in (10, 100, 1000)}
+    r, a, b = measure.numpy_vs_fmu_step(dirs["spine FMI 2.0"], reps=7 if quick else 31)
+    results["numpy_vs_fmu_step"] = dict(ratio=r, numpy_seconds=a, fmu_seconds=b)
     log("fmpy: per-step cost of the spine, the no-op FMU and the PythonFMU peer")
     pairs = [(f"spine FMI {v}", f"no-op FMI {v}") for v in ("2.0", "3.0")]
     results["fmpy_loop"], results["fmpy_loop_ratio"] = measure.fmpy_overhead(
