@@ -279,9 +279,11 @@ def fmpy_overhead(dirs, steps=300, reps=101, numpy_steps=30, pairs=()):
     return {name: median(v) for name, v in samples.items()}, ratios
 
 
-def fmpy_simulate_overhead(dirs, stop_time=3.0, reps=5):
-    """Median CPU seconds per 1 ms step of fmpy.simulate_fmu (the usual call: input table of the
-    ramp, one output recorded) on unzipped FMUs, at N = 100 for the spine."""
+def fmpy_simulate_overhead(dirs, stop_time=3.0, reps=5, pairs=()):
+    """CPU seconds per 1 ms step of fmpy.simulate_fmu (the usual call: input table of the ramp,
+    one output recorded) on unzipped FMUs, at N = 100 for the spine: medians over `reps`
+    repetitions, the FMUs taking turns in each, and for each `(a, b)` in `pairs` the median of
+    a's time over b's from the same repetition. Returns (medians, ratios)."""
     from fmpy import simulate_fmu
     signal = np.array([(0.0, 0.0), (RISE, PLATEAU), (stop_time, PLATEAU)],
                       dtype=[("time", float), ("baseAcceleration", float)])
@@ -293,7 +295,9 @@ def fmpy_simulate_overhead(dirs, stop_time=3.0, reps=5):
             simulate_fmu(d, stop_time=stop_time, output_interval=H, step_size=H, input=signal,
                          output=["headAcceleration"])
             samples[name].append((cpu() - t0) / steps)
-    return {name: median(v) for name, v in samples.items()}
+    ratios = {f"{a} / {b}": median([x / y for x, y in zip(samples[a], samples[b])])
+              for a, b in pairs if a in samples and b in samples}
+    return {name: median(v) for name, v in samples.items()}, ratios
 
 
 def accuracy_numpy(times, exact, ns, reps=3, cap=120.0):

@@ -71,11 +71,12 @@ def headline(results):
         if a in fl and b in fl:
             # The median of paired ratios (see measure.fmpy_overhead), else that of the medians.
             r1 = results.get("fmpy_loop_ratio", {}).get(f"{a} / {b}", fl[a] / fl[b])
-            r2 = fs[a] / fs[b] if a in fs and b in fs else None
+            r2 = results.get("fmpy_simulate_ratio", {}).get(
+                f"{a} / {b}", fs[a] / fs[b] if a in fs and b in fs else None)
             meas = (f"own step loop {r1:.3f} x (median of paired samples; medians "
                     f"{_fmt_s(fl[a])} vs {_fmt_s(fl[b])} per step)")
             if r2 is not None:
-                meas += f"; simulate_fmu {r2:.3f} x"
+                meas += f"; simulate_fmu {r2:.3f} x (paired likewise)"
             out.append((f"fmpy, FMI {v}: spine vs no-op FMU per 1 ms step <= 1.1",
                         meas, _met(r1 <= 1.1 and (r2 is None or r2 <= 1.1))))
     ours = core_step_seconds(results, 100)
@@ -320,6 +321,12 @@ def render(results, img_prefix=""):
                  "repetition runs 300 steps of every FMU in turn, so both see the same state of "
                  "a shared machine): " + "; ".join(f"{k}: {v:.3f}" for k, v in paired.items())
                  + ".")
+    paired_sim = results.get("fmpy_simulate_ratio", {})
+    if paired_sim:
+        L.append("")
+        L.append("simulate_fmu, spine over no-op, likewise (each repetition simulates 1 s with "
+                 "every FMU in turn): " + "; ".join(f"{k}: {v:.3f}"
+                                                    for k, v in paired_sim.items()) + ".")
     oh = host["overhead_ns_per_step"]
     fl = results["fmpy_loop"]
     if "no-op FMI 2.0" in oh and "no-op FMI 2.0" in fl:
