@@ -486,6 +486,11 @@ impl Rod {
                 "the derivative of baseAcceleration must be finite, got {derivative}"
             )));
         }
+        // The same input function again (a host that sets a held input at every step): nothing
+        // to do, and nothing to look at.
+        if derivative == self.st.slope && value == self.st.input_at(self.st.time) {
+            return Ok(());
+        }
         let (_, theta) = self.position(self.st.time);
         self.record_kink(theta, value, derivative);
         // A segment that starts on a grid time starts exactly there, so that steps that are multiples of dt give bit-identical grid values
