@@ -286,113 +286,80 @@ impl Tracking {
     }
 }
 
-/// Runs the acceleration pair's `steps` internal steps: `base_a(k)` is the input at the new grid
-/// time of step `k`, and `head(k, a)` receives the new head acceleration. (The two pairs are
-/// independent: a communication step runs all internal steps of one pair, then of the other, so
-/// that only one pair's arrays are in use at a time, which keeps N = 1000 in the level-1 cache.)
-pub(crate) fn run_acceleration(
+/// What the internal steps of a communication step need from the rod and give back to it.
+pub(crate) trait Hooks {
+    /// The input at the new grid time of internal step `k` (0-based in this communication step).
+    fn base_a(&self, k: u64) -> f64;
+    /// The base velocity's increment over internal step `k`.
+    fn dv(&self, k: u64) -> f64;
+    /// The head acceleration after internal step `k`.
+    fn head(&mut self, k: u64, a: f64);
+    /// The velocity pair's internal step is done: its `dv`, and the velocity of the base
+    /// relative to the head before and after.
+    fn velocity(&mut self, dv: f64, before: f64, after: f64);
+}
+
+/// Runs the `order.steps` internal steps of a communication step; `tracking` receives the
+/// stress extremes of every lattice but the last (see [`finish`]).
+pub(crate) fn run(
     kernel: Kernel,
     c: &Coeffs,
     lats: &mut [Lattice; 3],
     order: Order,
-    base_a: impl Fn(u64) -> f64,
-    head: impl FnMut(u64, f64),
+    hooks: &mut impl Hooks,
+    tracking: &mut Tracking,
 ) {
     match kernel.supported() {
         // SAFETY: `supported()` just checked that this CPU has AVX2, the one feature enabled.
         #[cfg(target_arch = "x86_64")]
-        Kernel::Avx2 => unsafe { avx2::run_acceleration(c, lats, order, base_a, head) },
-        _ => portable_acceleration(c, lats, order, base_a, head),
-    }
-}
-
-/// Runs the velocity pair's `steps` internal steps: `dv(k)` is the base velocity's increment
-/// over step `k`, `step(dv, old, new)` receives it with the relative velocity of the base to
-/// the head before and after, and `tracking` the stress extremes of every lattice but the start
-/// (tracked when it was committed) and the last one (by [`finish`]).
-pub(crate) fn run_velocity(
-    kernel: Kernel,
-    c: &Coeffs,
-    lats: &mut [Lattice; 3],
-    order: Order,
-    dv: impl Fn(u64) -> f64,
-    step: impl FnMut(f64, f64, f64),
-    tracking: &mut Tracking,
-) {
-    match kernel.supported() {
-        // SAFETY: as in `run_acceleration`.
-        #[cfg(target_arch = "x86_64")]
-        Kernel::Avx2 => unsafe { avx2::run_velocity(c, lats, order, dv, step, tracking) },
-        _ => portable_velocity(c, lats, order, dv, step, tracking),
+        Kernel::Avx2 => unsafe { avx2::run(c, lats, order, hooks, tracking) },
+        _ => portable_run(c, lats, order, hooks, tracking),
     }
 }
 
 // Out of line, so that the fallback does not lengthen the code that runs.
 #[inline(never)]
-fn portable_acceleration(
+fn portable_run(
     c: &Coeffs,
     lats: &mut [Lattice; 3],
     order: Order,
-    base_a: impl Fn(u64) -> f64,
-    head: impl FnMut(u64, f64),
-) {
-    run_acceleration_impl::<PORTABLE>(c, lats, order, base_a, head);
-}
-
-#[inline(never)]
-fn portable_velocity(
-    c: &Coeffs,
-    lats: &mut [Lattice; 3],
-    order: Order,
-    dv: impl Fn(u64) -> f64,
-    step: impl FnMut(f64, f64, f64),
+    hooks: &mut impl Hooks,
     tracking: &mut Tracking,
 ) {
-    run_velocity_impl::<PORTABLE>(c, lats, order, dv, step, tracking);
+    run_impl::<PORTABLE>(c, lats, order, hooks, tracking);
 }
 
+/// All internal steps of the acceleration pair, then all of the velocity pair: the pairs are
+/// independent, and one pair's arrays at a time keep N = 1000 in the level-1 cache.
 #[inline(always)]
-fn run_acceleration_impl<const V: u8>(
+fn run_impl<const V: u8>(
     c: &Coeffs,
     lats: &mut [Lattice; 3],
     order: Order,
-    base_a: impl Fn(u64) -> f64,
-    mut head: impl FnMut(u64, f64),
+    hooks: &mut impl Hooks,
+    tracking: &mut Tracking,
 ) {
     let n = lats[0].u1.len() - 1;
     for k in 0..order.steps {
         let (from, to) = order.at(k);
         let (old, new) = two(lats, from, to);
         let (u, d) = (&mut new.u1, &mut new.d1);
-        sweep::<false, false, V>(c.e, (&old.u1, &old.d1), (u, d), base_a(k), 0.0);
+        sweep::<false, false, V>(c.e, (&old.u1, &old.d1), (u, d), hooks.base_a(k), 0.0);
         // At the free head a = u1 = d1.
-        head(k, new.d1[n]);
+        hooks.head(k, new.d1[n]);
     }
-}
-
-#[inline(always)]
-fn run_velocity_impl<const V: u8>(
-    c: &Coeffs,
-    lats: &mut [Lattice; 3],
-    order: Order,
-    dv: impl Fn(u64) -> f64,
-    mut step: impl FnMut(f64, f64, f64),
-    tracking: &mut Tracking,
-) {
-    let n = lats[0].u1.len() - 1;
     for k in 0..order.steps {
         let (from, to) = order.at(k);
         let (old, new) = two(lats, from, to);
         let (u, d) = (&mut new.u2, &mut new.d2);
-        let shift = dv(k);
-        let src = (&old.u2[..], &old.d2[..]);
+        let dv = hooks.dv(k);
         // v(0) - v(L) = -w(L); at the free head w = u2 = d2.
         let before = -old.d2[n];
         // The start lattice (k = 0) was folded when it was committed; folding it again
         // changes nothing (the comparisons are strict), and one loop is less code to fetch.
-        let ext = sweep::<true, true, V>(c.e, src, (u, d), 0.0, shift);
+        let ext = sweep::<true, true, V>(c.e, (&old.u2, &old.d2), (u, d), 0.0, dv);
         tracking.fold(ext, old, k);
-        step(shift, before, -new.d2[n]);
+        hooks.velocity(dv, before, -new.d2[n]);
     }
 }
 
@@ -597,30 +564,18 @@ fn interior<const SHIFT: bool, const TRACK: bool>(
 /// `x < m ? x : m` and `max_pd(x, m)` is `x > m ? x : m`, as in `Acc::fold`).
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{for_chunks, Acc, Coeffs, Interior, Lattice, Order, Tracking, LANES};
+    use super::{for_chunks, Acc, Coeffs, Hooks, Interior, Lattice, Order, Tracking, LANES};
     use std::arch::x86_64::*;
 
     #[target_feature(enable = "avx2")]
-    pub(super) fn run_acceleration(
+    pub(super) fn run(
         c: &Coeffs,
         lats: &mut [Lattice; 3],
         order: Order,
-        base_a: impl Fn(u64) -> f64,
-        head: impl FnMut(u64, f64),
-    ) {
-        super::run_acceleration_impl::<{ super::AVX2 }>(c, lats, order, base_a, head);
-    }
-
-    #[target_feature(enable = "avx2")]
-    pub(super) fn run_velocity(
-        c: &Coeffs,
-        lats: &mut [Lattice; 3],
-        order: Order,
-        dv: impl Fn(u64) -> f64,
-        step: impl FnMut(f64, f64, f64),
+        hooks: &mut impl Hooks,
         tracking: &mut Tracking,
     ) {
-        super::run_velocity_impl::<{ super::AVX2 }>(c, lats, order, dv, step, tracking);
+        super::run_impl::<{ super::AVX2 }>(c, lats, order, hooks, tracking);
     }
 
     #[target_feature(enable = "avx2")]

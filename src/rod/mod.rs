@@ -783,40 +783,28 @@ impl Rod {
         let seg = *st;
         let grid = *grid;
         let t = |k: u64| grid.grid_time(s0 + k);
-        let peaks = &mut st.peaks;
-        kernel::run_acceleration(
-            *kernel,
-            &grid.coeffs,
-            lats,
-            order,
-            |k| seg.input_at(t(k + 1)),
-            |k, head| {
-                if head > peaks.head_acceleration {
-                    peaks.head_acceleration = head;
-                    peaks.head_acceleration_time = t(k + 1);
-                }
-            },
-        );
         let mut tracking = kernel::Tracking {
             beta: grid.coeffs.beta,
             peak: st.peaks.compressive_stress,
             max_abs: st.max_abs_stress,
             found: None,
         };
-        let half_dt = 0.5 * grid.dt;
-        kernel::run_velocity(
+        let mut hooks = StepHooks {
+            seg,
+            grid,
+            s0,
+            half_dt: 0.5 * grid.dt,
+            st,
+        };
+        kernel::run(
             *kernel,
             &grid.coeffs,
             lats,
             order,
-            |k| seg.increment(t(k), t(k + 1)),
-            |dv, before, after| {
-                st.step += 1;
-                st.accumulate_base_velocity(dv);
-                st.compression += half_dt * (before + after);
-            },
+            &mut hooks,
             &mut tracking,
         );
+        let st = hooks.st;
         if let Some((node, k)) = tracking.found {
             let pk = &mut st.peaks;
             pk.compressive_stress = tracking.peak;
@@ -968,6 +956,49 @@ impl Rod {
         ]
         .iter()
         .all(|x| x.is_finite())
+    }
+}
+
+/// The rod's side of a communication step's internal steps (see [`kernel::Hooks`]).
+struct StepHooks<'a> {
+    /// The scalars at the start (for the input segment).
+    seg: Scalars,
+    grid: Grid,
+    /// Grid steps committed at the start.
+    s0: u64,
+    half_dt: f64,
+    st: &'a mut Scalars,
+}
+
+impl StepHooks<'_> {
+    fn t(&self, k: u64) -> f64 {
+        self.grid.grid_time(self.s0 + k)
+    }
+}
+
+impl kernel::Hooks for StepHooks<'_> {
+    fn base_a(&self, k: u64) -> f64 {
+        self.seg.input_at(self.t(k + 1))
+    }
+
+    fn dv(&self, k: u64) -> f64 {
+        self.seg.increment(self.t(k), self.t(k + 1))
+    }
+
+    fn head(&mut self, k: u64, a: f64) {
+        let t = self.t(k + 1);
+        let pk = &mut self.st.peaks;
+        if a > pk.head_acceleration {
+            pk.head_acceleration = a;
+            pk.head_acceleration_time = t;
+        }
+    }
+
+    fn velocity(&mut self, dv: f64, before: f64, after: f64) {
+        let st = &mut *self.st;
+        st.step += 1;
+        st.accumulate_base_velocity(dv);
+        st.compression += self.half_dt * (before + after);
     }
 }
 
