@@ -272,8 +272,9 @@ pub(crate) struct Tracking {
 }
 
 impl Tracking {
+    /// Folds the extremes of `u - d` of lattice `lat`, `k` internal steps after the start.
     #[inline(always)]
-    fn fold(&mut self, (min, max): (f64, f64), lat: &Lattice, k: u64) {
+    pub fn fold(&mut self, (min, max): (f64, f64), lat: &Lattice, k: u64) {
         let (lo, hi) = (self.beta * min, self.beta * max);
         if lo < self.peak {
             self.peak = lo;
@@ -494,11 +495,10 @@ fn sweep<const SHIFT: bool, const TRACK: bool, const V: u8>(
         }
     }
     // The boundary nodes send one way only: the base to node 1, the head to node n - 1.
-    let lower = |v: f64| if SHIFT { v - shift } else { v };
-    let (u0, d0, un, dn) = (ou[0], od[0], ou[n], od[n]);
-    let (x0, xn) = (u0 - d0, un - dn);
-    nd[1] = lower(d0 + e * x0);
-    nu[n - 1] = lower(un - e * xn);
+    let (_, to_right, x0) = send::<SHIFT>(e, shift, ou[0], od[0]);
+    let (to_left, _, xn) = send::<SHIFT>(e, shift, ou[n], od[n]);
+    nd[1] = to_right;
+    nu[n - 1] = to_left;
     if TRACK {
         acc.fold(0, x0);
         acc.fold(0, xn);

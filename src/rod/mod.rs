@@ -522,10 +522,9 @@ impl Rod {
         let start = self.cur;
         let stepping = last > self.st.step;
         if stepping {
-            self.cur = self.grid_steps_to(last);
-            let ext = kernel::finish(self.kernel, &self.lats[self.cur]);
-            self.track(ext, self.grid_time());
-            if !ext.finite {
+            let finite;
+            (self.cur, finite) = self.grid_steps_to(last);
+            if !finite {
                 return Err(self.roll_back(start, saved_scalars, saved_outputs, h));
             }
         }
@@ -766,9 +765,9 @@ impl Rod {
     }
 
     /// Runs the internal steps up to grid step `last` from the committed lattice into the two
-    /// others (the committed one stays intact for a rollback); returns the lattice reached. The
-    /// peaks follow every lattice but the last (see [`Rod::track`]).
-    fn grid_steps_to(&mut self, last: u64) -> usize {
+    /// others (the committed one stays intact for a rollback), with the peaks over every lattice;
+    /// returns the lattice reached and whether it is finite.
+    fn grid_steps_to(&mut self, last: u64) -> (usize, bool) {
         let Rod {
             lats,
             st,
@@ -805,6 +804,9 @@ impl Rod {
             &mut tracking,
         );
         let st = hooks.st;
+        let reached = order.last();
+        let ext = kernel::finish(*kernel, &lats[reached]);
+        tracking.fold((ext.min, ext.max), &lats[reached], order.steps);
         if let Some((node, k)) = tracking.found {
             let pk = &mut st.peaks;
             pk.compressive_stress = tracking.peak;
@@ -812,29 +814,7 @@ impl Rod {
             pk.compressive_stress_time = t(k);
         }
         st.max_abs_stress = tracking.max_abs;
-        order.last()
-    }
-
-    /// Folds the stress extremes of the committed lattice, at grid time `t`, into the peaks.
-    fn track(&mut self, ext: kernel::Extremes, t: f64) {
-        self.track_in(self.cur, ext, t);
-    }
-
-    fn track_in(&mut self, lat: usize, ext: kernel::Extremes, t: f64) {
-        let beta = self.grid.coeffs.beta;
-        let (min, max) = (beta * ext.min, beta * ext.max);
-        if min < self.st.peaks.compressive_stress {
-            let node = kernel::node_of(&self.lats[lat], ext.min);
-            let position = node_position(&self.grid, &self.params, node);
-            let pk = &mut self.st.peaks;
-            pk.compressive_stress = min;
-            pk.compressive_stress_position = position;
-            pk.compressive_stress_time = t;
-        }
-        let abs = max.max(-min);
-        if abs > self.st.max_abs_stress {
-            self.st.max_abs_stress = abs;
-        }
+        (reached, ext.finite)
     }
 
     /// Stress at node `i` one grid step after the committed state, from the committed state and
