@@ -35,6 +35,59 @@ struct Target {
     element: Option<usize>,
 }
 
+/// The variable that `vr` names in FMI `version` (for FMI 2.0, arrays are flattened to
+/// consecutive value references), by reading the list: the definition that the table in
+/// [`Instance::resolve`] is built from.
+fn scan(variables: &'static [VarInfo], version: Version, vr: u32) -> Option<Target> {
+    for var in variables {
+        if version == Version::Fmi2 && var.causality == Causality::Independent {
+            continue;
+        }
+        if var.value_reference == vr {
+            let element = (version == Version::Fmi2 && var.is_array).then_some(0);
+            return Some(Target { var, element });
+        }
+        if version == Version::Fmi2 && var.is_array {
+            let offset = vr.wrapping_sub(var.value_reference) as usize;
+            if vr > var.value_reference && offset < var.len {
+                return Some(Target {
+                    var,
+                    element: Some(offset),
+                });
+            }
+        }
+    }
+    None
+}
+
+/// Marks "no variable" and "not an array element" in the table of value references.
+const NONE: u32 = u32::MAX;
+/// Value references up to this many are looked up in a table; beyond it (a model with sparse,
+/// large value references) by reading the list.
+const TABLE_MAX: usize = 1 << 16;
+
+/// `(variable index, element)` for every value reference `0 ..= max` (up to `TABLE_MAX`).
+fn targets(variables: &'static [VarInfo], version: Version) -> Vec<(u32, u32)> {
+    let end = variables
+        .iter()
+        .map(|v| v.value_reference as usize + v.len.max(1))
+        .max()
+        .unwrap_or(0)
+        .min(TABLE_MAX);
+    (0..end as u32)
+        .map(|vr| match scan(variables, version, vr) {
+            Some(t) => {
+                let index = variables
+                    .iter()
+                    .position(|v| std::ptr::eq(v, t.var))
+                    .map_or(NONE, |i| i as u32);
+                (index, t.element.map_or(NONE, |e| e as u32))
+            }
+            None => (NONE, NONE),
+        })
+        .collect()
+}
+
 impl Target {
     fn count(&self) -> usize {
         if self.element.is_some() {
@@ -70,6 +123,8 @@ pub struct Instance<M: Model> {
     scratch: Vec<f64>,
     scratch_int: Vec<i64>,
     last_message: String,
+    /// See [`Instance::resolve`].
+    targets: Vec<(u32, u32)>,
 }
 
 impl<M: Model> Instance<M> {
@@ -89,6 +144,7 @@ impl<M: Model> Instance<M> {
             scratch: vec![0.0; max_len],
             scratch_int: vec![0; max_len],
             last_message: String::new(),
+            targets: targets(M::INFO.variables, version),
         }
     }
 
@@ -174,26 +230,19 @@ impl<M: Model> Instance<M> {
         ))
     }
 
+    /// The variable (and FMI 2.0 array element) that `vr` names: one look-up in the table
+    /// built by [`scan`] when the instance was made, so that a get or set of one variable
+    /// does not read through the whole variable list.
     fn resolve(&self, vr: u32) -> Option<Target> {
-        for var in M::INFO.variables {
-            if self.version == Version::Fmi2 && var.causality == Causality::Independent {
-                continue;
-            }
-            if var.value_reference == vr {
-                let element = (self.version == Version::Fmi2 && var.is_array).then_some(0);
-                return Some(Target { var, element });
-            }
-            if self.version == Version::Fmi2 && var.is_array {
-                let offset = vr.wrapping_sub(var.value_reference) as usize;
-                if vr > var.value_reference && offset < var.len {
-                    return Some(Target {
-                        var,
-                        element: Some(offset),
-                    });
-                }
-            }
+        match self.targets.get(vr as usize) {
+            Some(&(var, element)) if var != NONE => Some(Target {
+                var: &M::INFO.variables[var as usize],
+                element: (element != NONE).then_some(element as usize),
+            }),
+            Some(_) => None,
+            None if self.targets.len() == TABLE_MAX => scan(M::INFO.variables, self.version, vr),
+            None => None,
         }
-        None
     }
 
     fn display(&self, t: &Target) -> String {
@@ -761,4 +810,54 @@ pub fn check_state_bytes<M: Model>(version: Version, bytes: &[u8]) -> Result<(),
     }
     let mut scratch = M::instantiate();
     scratch.decode_state(payload)
+}
+
+#[cfg(test)]
+mod resolve_tests {
+    use super::{scan, targets, Version, NONE};
+    use crate::{Causality, Initial, VarInfo, VarType, Variability};
+
+    const fn v(vr: u32, causality: Causality, len: usize) -> VarInfo {
+        VarInfo {
+            value_reference: vr,
+            name: "v",
+            ty: VarType::Float64,
+            causality,
+            variability: Variability::Continuous,
+            initial: Initial::Calculated,
+            len,
+            is_array: len > 1,
+        }
+    }
+
+    // An independent variable (not an FMI 2.0 variable), a gap, an array that FMI 2.0
+    // flattens, and a value reference after it.
+    static VARS: &[VarInfo] = &[
+        v(0, Causality::Independent, 1),
+        v(1, Causality::Output, 1),
+        v(4, Causality::Output, 3),
+        v(7, Causality::Input, 1),
+    ];
+
+    #[test]
+    fn the_table_names_the_same_variable_as_the_list() {
+        for version in [Version::Fmi2, Version::Fmi3] {
+            let table = targets(VARS, version);
+            assert_eq!(table.len(), 8);
+            for vr in 0..12u32 {
+                let from_list = scan(VARS, version, vr).map(|t| {
+                    let i = VARS.iter().position(|v| std::ptr::eq(v, t.var));
+                    (i.map(|i| i as u32), t.element.map(|e| e as u32))
+                });
+                let from_table = table
+                    .get(vr as usize)
+                    .and_then(|&(i, e)| (i != NONE).then_some((Some(i), (e != NONE).then_some(e))));
+                assert_eq!(from_table, from_list, "{version:?}, value reference {vr}");
+            }
+        }
+        // FMI 2.0: the array's elements are 4, 5, 6; FMI 3.0: only 4 names it.
+        assert_eq!(targets(VARS, Version::Fmi2)[5], (2, 1));
+        assert_eq!(targets(VARS, Version::Fmi3)[5], (NONE, NONE));
+        assert_eq!(targets(VARS, Version::Fmi2)[0], (NONE, NONE));
+    }
 }
