@@ -157,8 +157,9 @@ impl Model for SpineModel {
 
     fn get_f64(&self, r: u32, out: &mut [f64]) -> Result<(), String> {
         let p = &self.params;
-        let peaks = self.rod.as_ref().map(|r| *r.peaks());
-        let peak = |f: fn(&crate::rod::Peaks) -> f64| peaks.as_ref().map_or(0.0, f);
+        // Only the peaks make the stresses catch up (see `Rod::peaks`).
+        let peak =
+            |f: fn(&crate::rod::Peaks) -> f64| self.rod.as_ref().map_or(0.0, |r| f(&r.peaks()));
         let v = match r {
             vr::BASE_ACCELERATION => self.rod.as_ref().map_or(self.input, |r| r.input().0),
             vr::LENGTH => p.length,
@@ -369,7 +370,9 @@ impl Model for SpineModel {
                  simulation goes on)"
             ));
         }
-        let strain = rod.max_strain();
+        // Over the stresses computed so far: asking for all of them would undo their batching
+        // (`Rod::max_strain_so_far`), so the warning can come a few steps late.
+        let strain = rod.max_strain_so_far();
         if self.strain_warned || strain <= STRAIN_LIMIT {
             return None;
         }

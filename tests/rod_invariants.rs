@@ -452,7 +452,7 @@ fn peaks_track_the_extremes_and_reset_clears_them() {
         }
         min_stress = min_stress.min(r.stress_profile().iter().cloned().fold(0.0, f64::min));
     });
-    let pk = *rod.peaks();
+    let pk = rod.peaks();
     // The peaks see every grid time, so they bound what a host sees at its communication points.
     assert!(pk.head_acceleration >= max_head.0);
     assert!(pk.compressive_stress <= min_stress);
@@ -611,4 +611,128 @@ fn encoded_state_restores_bit_identically_and_bad_bytes_are_refused() {
     assert!(fresh.clone().decode_state(&nan).is_err());
     // The value at the exact input: right limit semantics of the driver hold.
     assert_eq!(right_limit(&g, 0.05), 4.5 * G);
+}
+
+/// Everything a host can read, as bits.
+fn readout(rod: &Rod) -> Vec<u64> {
+    let (o, r, p) = (*rod.outputs(), *rod.output_rates(), rod.peaks());
+    let mut v: Vec<f64> = vec![o.head_acceleration, o.head_velocity, o.compression];
+    v.extend(o.stress);
+    v.extend([r.head_acceleration, r.head_velocity, r.compression]);
+    v.extend(r.stress);
+    v.extend([
+        p.head_acceleration,
+        p.head_acceleration_time,
+        p.compressive_stress,
+        p.compressive_stress_position,
+        p.compressive_stress_time,
+        rod.max_strain(),
+        rod.base_velocity(),
+    ]);
+    v.extend(rod.stress_profile());
+    v.extend(rod.relative_velocity_profile());
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+#[test]
+fn the_stresses_are_the_same_bits_whether_read_at_every_step_or_late() {
+    // The stresses lag behind the head acceleration when nothing reads them and catch up in
+    // batches: the same operations in the same order, so the same bits as when every step reads
+    // them, across batch limits, a step longer than a batch, a viscosity change and a state.
+    let p = paper(Material::Maxwell, 100);
+    let dt = p.internal_step_size();
+    let mut eager = Rod::new(p).unwrap();
+    let mut late = Rod::new(p).unwrap();
+    let mut rng = Rng(0x51ED_2701_9A3B_44C1);
+    for step in 0..900u32 {
+        let h = match step {
+            300 => 150.0 * dt, // longer than a batch
+            _ => (0.2 + 4.0 * rng.next()) * dt,
+        };
+        let g = 44.1 * (1.0 + (20.0 * eager.time()).sin());
+        for rod in [&mut eager, &mut late] {
+            rod.set_input(g, if step % 5 == 0 { 300.0 } else { 0.0 })
+                .unwrap();
+            if step == 450 {
+                rod.set_viscosity(4e4).unwrap();
+            }
+            rod.advance(h).unwrap();
+        }
+        assert_eq!(eager.head_acceleration(), late.head_acceleration());
+        let seen = readout(&eager);
+        if step % 97 == 0 || step == 899 {
+            assert_eq!(readout(&late), seen, "step {step}");
+        }
+        if step == 600 {
+            // A state saved while the stresses lag restores the same run.
+            let mut bytes = Vec::new();
+            late.encode_state(&mut bytes);
+            let mut other = Vec::new();
+            eager.encode_state(&mut other);
+            assert_eq!(bytes, other);
+            late = Rod::new(p).unwrap();
+            late.decode_state(&bytes).unwrap();
+        }
+    }
+}
+
+#[test]
+fn steps_near_overflow_are_checked_and_stay_exact() {
+    // An input of 2^980 m/s2 takes every step's bound past the limit below overflow, so the
+    // steps take the checked path; scaling by a power of two is exact, so its response must
+    // be exactly 2^980 times that to 1 m/s2 on the fast path.
+    let scale = 2f64.powi(980);
+    let p = paper(Material::Maxwell, 20);
+    let (mut unit, mut big) = (Rod::new(p).unwrap(), Rod::new(p).unwrap());
+    for step in 0..200u32 {
+        let g = if step < 50 {
+            f64::from(step) / 50.0
+        } else {
+            1.0
+        };
+        unit.set_input(g, 0.0).unwrap();
+        big.set_input(scale * g, 0.0).unwrap();
+        unit.advance(7e-4).unwrap();
+        big.advance(7e-4).unwrap();
+    }
+    let (u, b) = (*unit.outputs(), *big.outputs());
+    assert!(b.stress.iter().any(|s| s.abs() > 1e290), "{:?}", b.stress);
+    for j in 0..STATIONS {
+        assert_eq!(b.stress[j], scale * u.stress[j], "station {j}");
+    }
+    assert_eq!(b.head_acceleration, scale * u.head_acceleration);
+    assert_eq!(b.compression, scale * u.compression);
+    let (pu, pb) = (unit.peaks(), big.peaks());
+    assert_eq!(pb.compressive_stress, scale * pu.compressive_stress);
+    assert_eq!(pb.compressive_stress_time, pu.compressive_stress_time);
+}
+
+#[test]
+fn the_strain_check_lags_by_at_most_a_batch() {
+    use viscoelastic_spine::rod::CATCH_UP;
+    // 10 g: the strain grows through 0.05 (the FMU's validity limit is 0.1) in the first wave.
+    let p = paper(Material::Maxwell, 100);
+    let (mut settled, mut lagging) = (Rod::new(p).unwrap(), Rod::new(p).unwrap());
+    let (mut first_settled, mut first_lagging) = (None, None);
+    for rod in [&mut settled, &mut lagging] {
+        rod.set_input(10.0 * G, 0.0).unwrap();
+    }
+    for _ in 0..300 {
+        settled.advance(1e-3).unwrap();
+        lagging.advance(1e-3).unwrap();
+        let (s, l) = (settled.max_strain(), lagging.max_strain_so_far());
+        assert!(l <= s, "{l} > {s}");
+        if s > 0.05 && first_settled.is_none() {
+            first_settled = Some(settled.grid_steps());
+        }
+        if l > 0.05 && first_lagging.is_none() {
+            first_lagging = Some(lagging.grid_steps());
+        }
+    }
+    let (a, b) = (first_settled.unwrap(), first_lagging.unwrap());
+    assert!(
+        b >= a && b - a <= CATCH_UP + 4,
+        "seen at grid step {b}, reached at {a}"
+    );
+    assert_eq!(lagging.max_strain(), settled.max_strain());
 }

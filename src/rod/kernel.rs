@@ -43,10 +43,14 @@
 //!
 //! The update is out of place (old lattice to new), so the lattice at the start of a
 //! communication step stays intact for a rollback without a copy. The stress extremes of the old
-//! lattice come out of the same sweep (`beta > 0`, so those of `u - d` give them); [`finish`]
-//! takes those of the final lattice and checks it for non-finite values in one pass. A non-finite
-//! value, once there, reaches at least one node of every later lattice (every old node feeds a
-//! new one through operations that propagate it), so checking the final lattice suffices.
+//! lattice come out of the same sweep (`beta > 0`, so those of `u - d` give them).
+//!
+//! The update is a convex combination (`0 <= e < 1`) followed by the shift and the boundaries,
+//! so one internal step raises the largest `|u|`, `|d|` of a pair by at most `2 |g|` (the
+//! acceleration pair, base input `g`) or `|dV|` (the velocity pair), up to rounding. The rod
+//! keeps that bound and checks it before a step instead of looking for non-finite values after
+//! it; only when the bound gets near overflow does it run [`finish`], which checks the lattices
+//! themselves.
 //!
 //! The same Rust code is compiled twice, for baseline x86-64 and with AVX2 enabled (chosen at
 //! run time); the compiler vectorises it, and since Rust never contracts to fused multiply-adds
@@ -101,81 +105,77 @@ impl Coeffs {
     }
 }
 
-/// The node variables of both characteristic pairs at one grid time (`N + 1` nodes each):
-/// `(u, d)` of the acceleration pair `(a, S)` and of the velocity pair `(w, sigma)`.
+/// The node variables of one characteristic pair at one grid time (`N + 1` nodes each): of the
+/// acceleration pair `(a, S)`, or of the velocity pair `(w, sigma)` with `w = v - v(0)` the
+/// velocity relative to the base. (Under a sustained input the absolute velocity grows without
+/// bound while the stresses stay bounded; carrying `w` keeps the stresses, differences of these,
+/// free of the cancellation that absolute velocities would cause after a few seconds.)
 #[derive(Clone, Debug, Default, PartialEq)]
-pub(crate) struct Lattice {
-    /// `a + r S`.
-    pub u1: Vec<f64>,
-    /// `a - r S`.
-    pub d1: Vec<f64>,
-    /// `w + r sigma`, with `w = v - v(0)` the velocity relative to the base. Under a sustained
-    /// input the absolute velocity grows without bound while the stresses stay bounded; carrying
-    /// `w` keeps the stresses (differences of these) free of the cancellation that absolute
-    /// velocities would cause after a few seconds.
-    pub u2: Vec<f64>,
-    /// `w - r sigma`.
-    pub d2: Vec<f64>,
+pub(crate) struct Pair {
+    /// `p + r q`.
+    pub u: Vec<f64>,
+    /// `p - r q`.
+    pub d: Vec<f64>,
 }
 
-impl Lattice {
-    pub fn at_rest(nodes: usize) -> Lattice {
-        Lattice {
-            u1: vec![0.0; nodes],
-            d1: vec![0.0; nodes],
-            u2: vec![0.0; nodes],
-            d2: vec![0.0; nodes],
+impl Pair {
+    pub fn at_rest(nodes: usize) -> Pair {
+        Pair {
+            u: vec![0.0; nodes],
+            d: vec![0.0; nodes],
         }
     }
 
     pub fn fill_rest(&mut self) {
-        for x in self.arrays_mut() {
-            x.fill(0.0);
-        }
+        self.u.fill(0.0);
+        self.d.fill(0.0);
     }
 
-    pub fn arrays(&self) -> [&Vec<f64>; 4] {
-        [&self.u1, &self.d1, &self.u2, &self.d2]
-    }
-
-    pub fn arrays_mut(&mut self) -> [&mut Vec<f64>; 4] {
-        [&mut self.u1, &mut self.d1, &mut self.u2, &mut self.d2]
-    }
-
-    /// Copies `other` into `self`, reusing the allocation when the sizes agree.
-    pub fn copy_from(&mut self, other: &Lattice) {
-        for (dst, src) in self.arrays_mut().into_iter().zip(other.arrays()) {
-            dst.clear();
-            dst.extend_from_slice(src);
-        }
-    }
-
-    /// Whether every value is finite (for decoded states; the step checks in [`finish`]).
+    /// Whether every value is finite (for decoded states; the step keeps a bound instead).
     pub fn is_finite(&self) -> bool {
-        self.arrays()
-            .iter()
-            .all(|x| x.iter().all(|y| y.is_finite()))
+        self.u.iter().chain(&self.d).all(|x| x.is_finite())
     }
 
-    /// Re-expresses the lattice for other coefficients (a changed viscosity): through `(p, q)`.
+    /// The largest `|u|`, `|d|`.
+    pub fn max_abs(&self) -> f64 {
+        self.u
+            .iter()
+            .chain(&self.d)
+            .fold(0.0, |m: f64, x| m.max(x.abs()))
+    }
+
+    /// Re-expresses the pair for other coefficients (a changed viscosity): through `(p, q)`.
     pub fn convert(&mut self, from: &Coeffs, to: &Coeffs) {
-        let Lattice { u1, d1, u2, d2 } = self;
-        for (us, ds) in [(u1, d1), (u2, d2)] {
-            for (u, d) in us.iter_mut().zip(ds.iter_mut()) {
-                let (p, q) = (from.p(*u, *d), from.q(*u, *d));
-                (*u, *d) = (p + to.r * q, p - to.r * q);
-            }
+        for (u, d) in self.u.iter_mut().zip(self.d.iter_mut()) {
+            let (p, q) = (from.p(*u, *d), from.q(*u, *d));
+            (*u, *d) = (p + to.r * q, p - to.r * q);
         }
+    }
+
+    /// Extremes of `u - d` (of `q / beta`) over the nodes.
+    pub fn extremes(&self) -> (f64, f64) {
+        let mut acc = (f64::INFINITY, f64::NEG_INFINITY);
+        for (u, d) in self.u.iter().zip(&self.d) {
+            let x = u - d;
+            acc = (
+                if x < acc.0 { x } else { acc.0 },
+                if x > acc.1 { x } else { acc.1 },
+            );
+        }
+        acc
     }
 }
 
-/// Extremes of `u2 - d2` (the stress over `beta`) over the nodes of one lattice, and whether all
-/// of its values are finite (from [`finish`] only).
+/// What [`finish`] finds in the final lattices of a communication step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Extremes {
+    /// Extremes of the velocity pair's `u - d` (the stress over `beta`).
     pub min: f64,
     pub max: f64,
+    /// Whether every value is finite.
     pub finite: bool,
+    /// The largest `|u|`, `|d|` of both pairs (meaningful when finite).
+    pub max_abs: f64,
 }
 
 /// Which compiled variant of the lattice update runs. Both give identical bits. (An AVX-512
@@ -244,19 +244,19 @@ impl Order {
     }
 }
 
-/// `lats[from]` to read and `lats[to]` to write (`from != to`).
+/// `pairs[from]` to read and `pairs[to]` to write (`from != to`).
 #[inline(always)]
-pub(crate) fn two(lats: &mut [Lattice; 3], from: usize, to: usize) -> (&Lattice, &mut Lattice) {
+pub(crate) fn two(pairs: &mut [Pair; 3], from: usize, to: usize) -> (&Pair, &mut Pair) {
     if from < to {
-        let (lo, hi) = lats.split_at_mut(to);
+        let (lo, hi) = pairs.split_at_mut(to);
         (&lo[from], &mut hi[0])
     } else {
-        let (lo, hi) = lats.split_at_mut(from);
+        let (lo, hi) = pairs.split_at_mut(from);
         (&hi[0], &mut lo[to])
     }
 }
 
-/// The stress peak over the lattices of a communication step, in Pa: updated from each
+/// The stress peak over the velocity lattices of some internal steps, in Pa: updated from each
 /// lattice's extremes in time order, as the running peak of the whole run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Tracking {
@@ -266,15 +266,16 @@ pub(crate) struct Tracking {
     pub peak: f64,
     /// Largest `|stress|` so far.
     pub max_abs: f64,
-    /// The last new peak in this communication step: its node and the number of internal steps
-    /// from the start lattice to the lattice it is in.
+    /// The last new peak among these lattices: its node and the number of internal steps from
+    /// the first of them to the one it is in.
     pub found: Option<(usize, u64)>,
 }
 
 impl Tracking {
-    /// Folds the extremes of `u - d` of lattice `lat`, `k` internal steps after the start.
+    /// Folds the extremes of `u - d` of the velocity pair `lat`, `k` internal steps after the
+    /// first.
     #[inline(always)]
-    pub fn fold(&mut self, (min, max): (f64, f64), lat: &Lattice, k: u64) {
+    pub fn fold(&mut self, (min, max): (f64, f64), lat: &Pair, k: u64) {
         let (lo, hi) = (self.beta * min, self.beta * max);
         if lo < self.peak {
             self.peak = lo;
@@ -287,101 +288,142 @@ impl Tracking {
     }
 }
 
-/// What the internal steps of a communication step need from the rod and give back to it.
-pub(crate) trait Hooks {
-    /// The input at the new grid time of internal step `k` (0-based in this communication step).
+/// What the acceleration pair's internal steps need from the rod and give back to it.
+pub(crate) trait AccelerationHooks {
+    /// The input at the new grid time of internal step `k` (0-based).
     fn base_a(&self, k: u64) -> f64;
-    /// The base velocity's increment over internal step `k`.
-    fn dv(&self, k: u64) -> f64;
     /// The head acceleration after internal step `k`.
     fn head(&mut self, k: u64, a: f64);
-    /// The velocity pair's internal step is done: its `dv`, and the velocity of the base
-    /// relative to the head before and after.
+}
+
+/// What the velocity pair's internal steps need from the rod and give back to it.
+pub(crate) trait VelocityHooks {
+    /// The base velocity's increment over internal step `k` (0-based).
+    fn dv(&self, k: u64) -> f64;
+    /// Internal step `k` is done: its `dv`, and the velocity of the base relative to the head
+    /// before and after.
     fn velocity(&mut self, dv: f64, before: f64, after: f64);
 }
 
-/// Runs the `order.steps` internal steps of a communication step; `tracking` receives the
-/// stress extremes of every lattice but the last (see [`finish`]).
-pub(crate) fn run(
+/// Runs `order.steps` internal steps of the acceleration pair.
+pub(crate) fn accelerate(
     kernel: Kernel,
     c: &Coeffs,
-    lats: &mut [Lattice; 3],
+    pairs: &mut [Pair; 3],
     order: Order,
-    hooks: &mut impl Hooks,
+    hooks: &mut impl AccelerationHooks,
+) {
+    match kernel.supported() {
+        // SAFETY: `supported()` just checked that this CPU has AVX2, the one feature enabled.
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx2 => unsafe { avx2::accelerate(c, pairs, order, hooks) },
+        _ => portable_accelerate(c, pairs, order, hooks),
+    }
+}
+
+/// Runs `order.steps` internal steps of the velocity pair; `tracking` receives the stress
+/// extremes of every lattice but the last.
+pub(crate) fn velocity(
+    kernel: Kernel,
+    c: &Coeffs,
+    pairs: &mut [Pair; 3],
+    order: Order,
+    hooks: &mut impl VelocityHooks,
     tracking: &mut Tracking,
 ) {
     match kernel.supported() {
         // SAFETY: `supported()` just checked that this CPU has AVX2, the one feature enabled.
         #[cfg(target_arch = "x86_64")]
-        Kernel::Avx2 => unsafe { avx2::run(c, lats, order, hooks, tracking) },
-        _ => portable_run(c, lats, order, hooks, tracking),
+        Kernel::Avx2 => unsafe { avx2::velocity(c, pairs, order, hooks, tracking) },
+        _ => portable_velocity(c, pairs, order, hooks, tracking),
     }
 }
 
-// Out of line, so that the fallback does not lengthen the code that runs.
+// The fallbacks out of line, so that they do not lengthen the code that runs.
 #[inline(never)]
-fn portable_run(
+fn portable_accelerate(
     c: &Coeffs,
-    lats: &mut [Lattice; 3],
+    pairs: &mut [Pair; 3],
     order: Order,
-    hooks: &mut impl Hooks,
-    tracking: &mut Tracking,
+    hooks: &mut impl AccelerationHooks,
 ) {
-    run_impl::<PORTABLE>(c, lats, order, hooks, tracking);
+    accelerate_impl::<PORTABLE>(c, pairs, order, hooks);
 }
 
-/// All internal steps of the acceleration pair, then all of the velocity pair: the pairs are
-/// independent, and one pair's arrays at a time keep N = 1000 in the level-1 cache.
+#[inline(never)]
+fn portable_velocity(
+    c: &Coeffs,
+    pairs: &mut [Pair; 3],
+    order: Order,
+    hooks: &mut impl VelocityHooks,
+    tracking: &mut Tracking,
+) {
+    velocity_impl::<PORTABLE>(c, pairs, order, hooks, tracking);
+}
+
 #[inline(always)]
-fn run_impl<const V: u8>(
+fn accelerate_impl<const V: u8>(
     c: &Coeffs,
-    lats: &mut [Lattice; 3],
+    pairs: &mut [Pair; 3],
     order: Order,
-    hooks: &mut impl Hooks,
-    tracking: &mut Tracking,
+    hooks: &mut impl AccelerationHooks,
 ) {
-    let n = lats[0].u1.len() - 1;
+    let n = pairs[0].u.len() - 1;
     for k in 0..order.steps {
         let (from, to) = order.at(k);
-        let (old, new) = two(lats, from, to);
-        let (u, d) = (&mut new.u1, &mut new.d1);
-        sweep::<false, false, V>(c.e, (&old.u1, &old.d1), (u, d), hooks.base_a(k), 0.0);
-        // At the free head a = u1 = d1.
-        hooks.head(k, new.d1[n]);
-    }
-    for k in 0..order.steps {
-        let (from, to) = order.at(k);
-        let (old, new) = two(lats, from, to);
-        let (u, d) = (&mut new.u2, &mut new.d2);
-        let dv = hooks.dv(k);
-        // v(0) - v(L) = -w(L); at the free head w = u2 = d2.
-        let before = -old.d2[n];
-        // The start lattice (k = 0) was folded when it was committed; folding it again
-        // changes nothing (the comparisons are strict), and one loop is less code to fetch.
-        let ext = sweep::<true, true, V>(c.e, (&old.u2, &old.d2), (u, d), 0.0, dv);
-        tracking.fold(ext, old, k);
-        hooks.velocity(dv, before, -new.d2[n]);
+        let (old, new) = two(pairs, from, to);
+        let (u, d) = (&mut new.u, &mut new.d);
+        sweep::<false, false, V>(c.e, (&old.u, &old.d), (u, d), hooks.base_a(k), 0.0);
+        // At the free head a = u = d.
+        hooks.head(k, new.d[n]);
     }
 }
 
-/// Extremes of `u2 - d2` of the final lattice of a communication step, and whether every value
-/// is finite: `x - x` is 0 for every finite `x` and NaN otherwise, and so is the difference of
-/// two values unless one is not finite (or it overflows, which would make the stress infinite).
-pub(crate) fn finish(kernel: Kernel, lat: &Lattice) -> Extremes {
-    let mut acc = Acc::EMPTY;
-    let mut bad = [0.0; LANES];
-    let arrays = [&lat.u1[..], &lat.d1[..], &lat.u2[..], &lat.d2[..]];
-    match kernel.supported() {
-        // SAFETY: `supported()` just checked that this CPU has AVX2, the one feature enabled.
-        #[cfg(target_arch = "x86_64")]
-        Kernel::Avx2 => unsafe { avx2::finish(arrays, &mut acc, &mut bad) },
-        _ => finish_portable(arrays, &mut acc, &mut bad),
+#[inline(always)]
+fn velocity_impl<const V: u8>(
+    c: &Coeffs,
+    pairs: &mut [Pair; 3],
+    order: Order,
+    hooks: &mut impl VelocityHooks,
+    tracking: &mut Tracking,
+) {
+    let n = pairs[0].u.len() - 1;
+    for k in 0..order.steps {
+        let (from, to) = order.at(k);
+        let (old, new) = two(pairs, from, to);
+        let (u, d) = (&mut new.u, &mut new.d);
+        let dv = hooks.dv(k);
+        // v(0) - v(L) = -w(L); at the free head w = u = d.
+        let before = -old.d[n];
+        // The first lattice may have been folded already (when the peaks were read); folding it
+        // again changes nothing (the comparisons are strict).
+        let ext = sweep::<true, true, V>(c.e, (&old.u, &old.d), (u, d), 0.0, dv);
+        tracking.fold(ext, old, k);
+        hooks.velocity(dv, before, -new.d[n]);
     }
-    let (min, max) = acc.reduce();
+}
+
+/// Checks the final lattices of a communication step (acceleration pair `acc`, velocity pair
+/// `vel`) for non-finite values, and gives the extremes of the velocity pair's `u - d` and the
+/// largest magnitude. `x - x` is 0 for every finite `x` and NaN otherwise, and so is the
+/// difference of two values unless one is not finite (or it overflows, which would make the
+/// stress infinite). Only for steps whose bound is near overflow: one scalar pass.
+#[allow(clippy::eq_op)]
+pub(crate) fn finish(acc: &Pair, vel: &Pair) -> Extremes {
+    let (mut bad, mut max_abs) = (0.0, 0.0_f64);
+    for p in [acc, vel] {
+        for (u, d) in p.u.iter().zip(&p.d) {
+            let x = u - d;
+            bad += x - x;
+            max_abs = max_abs.max(u.abs()).max(d.abs());
+        }
+    }
+    let (min, max) = vel.extremes();
     Extremes {
         min,
         max,
-        finite: bad.iter().all(|&b| b == 0.0),
+        finite: bad == 0.0,
+        max_abs,
     }
 }
 
@@ -398,22 +440,6 @@ fn for_chunks(len: usize, mut chunk: impl FnMut(usize)) {
         }
         o = (o + LANES).min(len - LANES);
     }
-}
-
-// `x - x` is the point: 0 for finite `x`, NaN otherwise.
-#[allow(clippy::eq_op)]
-fn finish_portable(a: [&[f64]; 4], acc: &mut Acc, bad: &mut [f64; LANES]) {
-    let len = a[0].len();
-    let mut node = |i: usize, lane: usize| {
-        let (x1, x2) = (a[0][i] - a[1][i], a[2][i] - a[3][i]);
-        bad[lane] += (x1 - x1) + (x2 - x2);
-        acc.fold(lane, x2);
-    };
-    if len < LANES {
-        (0..len).for_each(|i| node(i, i));
-        return;
-    }
-    for_chunks(len, |o| (0..LANES).for_each(|l| node(o + l, l)));
 }
 
 /// Lanes of the per-lane extremes: two AVX2 vectors of four, for two independent chains.
@@ -564,18 +590,31 @@ fn interior<const SHIFT: bool, const TRACK: bool>(
 /// `x < m ? x : m` and `max_pd(x, m)` is `x > m ? x : m`, as in `Acc::fold`).
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{for_chunks, Acc, Coeffs, Hooks, Interior, Lattice, Order, Tracking, LANES};
+    use super::{
+        for_chunks, Acc, AccelerationHooks, Coeffs, Interior, Order, Pair, Tracking, VelocityHooks,
+        LANES,
+    };
     use std::arch::x86_64::*;
 
     #[target_feature(enable = "avx2")]
-    pub(super) fn run(
+    pub(super) fn accelerate(
         c: &Coeffs,
-        lats: &mut [Lattice; 3],
+        pairs: &mut [Pair; 3],
         order: Order,
-        hooks: &mut impl Hooks,
+        hooks: &mut impl AccelerationHooks,
+    ) {
+        super::accelerate_impl::<{ super::AVX2 }>(c, pairs, order, hooks);
+    }
+
+    #[target_feature(enable = "avx2")]
+    pub(super) fn velocity(
+        c: &Coeffs,
+        pairs: &mut [Pair; 3],
+        order: Order,
+        hooks: &mut impl VelocityHooks,
         tracking: &mut Tracking,
     ) {
-        super::run_impl::<{ super::AVX2 }>(c, lats, order, hooks, tracking);
+        super::velocity_impl::<{ super::AVX2 }>(c, pairs, order, hooks, tracking);
     }
 
     #[target_feature(enable = "avx2")]
@@ -637,47 +676,14 @@ mod avx2 {
             _mm256_storeu_pd(dst.as_mut_ptr().add(4), v[1]);
         }
     }
-
-    #[target_feature(enable = "avx2")]
-    pub(super) fn finish(a: [&[f64]; 4], acc: &mut Acc, bad: &mut [f64; LANES]) {
-        let len = a[0].len();
-        if len < LANES || a.iter().any(|x| x.len() != len) {
-            return super::finish_portable(a, acc, bad);
-        }
-        let p = a.map(|x| x.as_ptr());
-        let (mut mn, mut mx, mut bd) = (
-            [_mm256_set1_pd(f64::INFINITY); 2],
-            [_mm256_set1_pd(f64::NEG_INFINITY); 2],
-            [_mm256_setzero_pd(); 2],
-        );
-        for_chunks(len, |o| {
-            for h in 0..2 {
-                let k = o + 4 * h;
-                // SAFETY: k + 4 <= len, the length of all four slices (checked above).
-                unsafe {
-                    let x1 =
-                        _mm256_sub_pd(_mm256_loadu_pd(p[0].add(k)), _mm256_loadu_pd(p[1].add(k)));
-                    let x2 =
-                        _mm256_sub_pd(_mm256_loadu_pd(p[2].add(k)), _mm256_loadu_pd(p[3].add(k)));
-                    let z = _mm256_add_pd(_mm256_sub_pd(x1, x1), _mm256_sub_pd(x2, x2));
-                    bd[h] = _mm256_add_pd(bd[h], z);
-                    mn[h] = _mm256_min_pd(x2, mn[h]);
-                    mx[h] = _mm256_max_pd(x2, mx[h]);
-                }
-            }
-        });
-        store(&mut acc.min, mn);
-        store(&mut acc.max, mx);
-        store(bad, bd);
-    }
 }
 
-/// The first node where `u2 - d2` equals `value` (the node of a new stress extreme; found only
+/// The first node where `u - d` equals `value` (the node of a new stress extreme; found only
 /// when one occurs, so that the sweep need not carry indices).
-pub(crate) fn node_of(lat: &Lattice, value: f64) -> usize {
-    lat.u2
+pub(crate) fn node_of(lat: &Pair, value: f64) -> usize {
+    lat.u
         .iter()
-        .zip(&lat.d2)
+        .zip(&lat.d)
         .position(|(u, d)| u - d == value)
         .unwrap_or(0)
 }

@@ -59,6 +59,16 @@
 //!
 //! Stress outputs at the stations `x = j L / 10` are interpolated linearly in `x` between the two
 //! nearest nodes when the station is not a node (when `N` is not a multiple of 10).
+//!
+//! # Two pairs, two paces
+//!
+//! The pairs are independent, and a host loop usually reads the head acceleration only. So a
+//! step advances the acceleration pair, and the velocity pair lags behind by at most
+//! [`CATCH_UP`] internal steps: it catches up, with the same operations in the same order (the
+//! same bits), when an output that depends on it, the peaks or the state are read, or when the
+//! queue is full. Nothing is checked for non-finite values after a step: a bound on the node
+//! variables, kept before every step, proves that they stay far below overflow; only when it
+//! gets near does the step check the lattices (and roll back if they are not finite).
 
 mod kernel;
 mod params;
@@ -68,8 +78,8 @@ pub use kernel::Kernel;
 pub use params::{Material, ParamError, RodParams, CELLS_MAX, CELLS_MIN};
 pub use state::StateError;
 
-use kernel::{Coeffs, Lattice};
-use std::cell::OnceCell;
+use kernel::{Coeffs, Pair};
+use std::cell::{OnceCell, Ref, RefCell};
 use std::collections::VecDeque;
 use std::fmt;
 
@@ -110,16 +120,6 @@ pub struct Peaks {
     pub compressive_stress_position: f64,
     /// When it occurred, in s.
     pub compressive_stress_time: f64,
-}
-
-impl Peaks {
-    const REST: Peaks = Peaks {
-        head_acceleration: 0.0,
-        head_acceleration_time: 0.0,
-        compressive_stress: 0.0,
-        compressive_stress_position: 0.0,
-        compressive_stress_time: 0.0,
-    };
 }
 
 /// A communication step that cannot be taken. The rod's state is unchanged.
@@ -191,61 +191,37 @@ impl Grid {
     }
 }
 
-/// The scalar part of the state (everything but the nodal arrays), kept together so that a
-/// rollback or an FMU state is a plain copy.
+/// The input function of the current communication step: `g(t) = g0 + slope (t - t0)` from
+/// `t0` (a communication point, or the grid time it snaps to) on.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Scalars {
-    /// Grid steps committed; the lattice holds grid time `step * dt`.
-    step: u64,
-    /// Communication time.
-    time: f64,
-    /// Start of the current input segment (a communication point, or the grid time it snaps to).
-    seg_t0: f64,
-    /// Integral of the input from the grid time to `seg_t0` (0 when the segment starts on or
-    /// before the grid time).
-    seg_dv0: f64,
-    /// Base velocity `V` at the grid time, as the unevaluated sum `base_v + base_v_lo`: a running
-    /// integral over many steps, kept by compensated summation so that it stays correctly
-    /// rounded however the communication steps split it.
-    base_v: f64,
-    base_v_lo: f64,
-    /// Input value at `seg_t0`.
-    seg_g0: f64,
-    /// Input slope over the segment.
+struct Segment {
+    t0: f64,
+    /// Integral of the input from the grid time to `t0` (0 when the segment starts on or before
+    /// the grid time).
+    dv0: f64,
+    g0: f64,
     slope: f64,
-    /// `u(0) - u(L)` at the grid time, by the trapezoidal rule on `v(0) - v(L)`.
-    compression: f64,
-    peaks: Peaks,
-    /// Largest `|sigma|` seen, for the validity check.
-    max_abs_stress: f64,
 }
 
-impl Scalars {
-    const REST: Scalars = Scalars {
-        step: 0,
-        time: 0.0,
-        seg_t0: 0.0,
-        seg_dv0: 0.0,
-        base_v: 0.0,
-        base_v_lo: 0.0,
-        seg_g0: 0.0,
+impl Segment {
+    const REST: Segment = Segment {
+        t0: 0.0,
+        dv0: 0.0,
+        g0: 0.0,
         slope: 0.0,
-        compression: 0.0,
-        peaks: Peaks::REST,
-        max_abs_stress: 0.0,
     };
 
-    /// Input at time `t` of the current segment.
+    /// Input at time `t` of the segment.
     fn input_at(&self, t: f64) -> f64 {
-        self.seg_g0 + self.slope * (t - self.seg_t0)
+        self.g0 + self.slope * (t - self.t0)
     }
 
     /// Exact increment `V(t) - V(tg)` of the base velocity for `t` in `[tg, tg + dt]` from the
     /// grid time `tg` of the committed state or later, integrating the linear input of the
-    /// current segment (which may start inside the interval, after `seg_dv0` of it).
+    /// segment (which may start inside the interval, after `dv0` of it).
     fn increment(&self, tg: f64, t: f64) -> f64 {
-        let (start, dv0) = if self.seg_t0 > tg {
-            (self.seg_t0, self.seg_dv0)
+        let (start, dv0) = if self.t0 > tg {
+            (self.t0, self.dv0)
         } else {
             (tg, 0.0)
         };
@@ -254,6 +230,73 @@ impl Scalars {
         }
         dv0 + (t - start) * 0.5 * (self.input_at(start) + self.input_at(t))
     }
+}
+
+/// The scalar state of the acceleration pair and the input, kept together so that a rollback is
+/// a plain copy.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Scalars {
+    /// Grid steps committed; the acceleration lattice holds grid time `step * dt`.
+    step: u64,
+    /// Communication time.
+    time: f64,
+    seg: Segment,
+    /// Largest head acceleration so far and when.
+    peak_head: f64,
+    peak_head_time: f64,
+    /// An upper bound of every `|u|`, `|d|` of both pairs, the velocity pair's pending internal
+    /// steps included (see `Rod::grow_bound`).
+    bound: f64,
+    /// An upper bound of `|compression|`, likewise.
+    bound_compression: f64,
+}
+
+impl Scalars {
+    const REST: Scalars = Scalars {
+        step: 0,
+        time: 0.0,
+        seg: Segment::REST,
+        peak_head: 0.0,
+        peak_head_time: 0.0,
+        bound: 0.0,
+        bound_compression: 0.0,
+    };
+}
+
+/// The scalar state of the velocity pair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct VelScalars {
+    /// Grid steps the velocity lattice has taken (`<= Scalars::step`).
+    step: u64,
+    /// Base velocity `V` at that grid time, as the unevaluated sum `base_v + base_v_lo`: a running
+    /// integral over many steps, kept by compensated summation so that it stays correctly
+    /// rounded however the communication steps split it.
+    base_v: f64,
+    base_v_lo: f64,
+    /// `u(0) - u(L)` at that grid time, by the trapezoidal rule on `v(0) - v(L)`.
+    compression: f64,
+    /// Most compressive stress so far, where and when.
+    peak: f64,
+    peak_position: f64,
+    peak_time: f64,
+    /// Largest `|sigma|` seen, for the validity check.
+    max_abs_stress: f64,
+    /// Whether the current lattice's extremes are in the peaks (every earlier one's are).
+    folded: bool,
+}
+
+impl VelScalars {
+    const REST: VelScalars = VelScalars {
+        step: 0,
+        base_v: 0.0,
+        base_v_lo: 0.0,
+        compression: 0.0,
+        peak: 0.0,
+        peak_position: 0.0,
+        peak_time: 0.0,
+        max_abs_stress: 0.0,
+        folded: true,
+    };
 
     /// Adds `dv` to the base velocity (Knuth's two-sum, then renormalised).
     fn accumulate_base_velocity(&mut self, dv: f64) {
@@ -267,18 +310,164 @@ impl Scalars {
     }
 }
 
+/// The internal steps of one communication step that the velocity pair has still to take: they
+/// follow each other from `VelScalars::step` on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Run {
+    seg: Segment,
+    steps: u64,
+}
+
+/// The velocity pair: the stresses, the head velocity and the compression. No host needs them
+/// at every step of a loop that reads the head acceleration, so the pair lags behind the
+/// acceleration pair and catches up, with the same operations in the same order, when an output
+/// that depends on it is read, when the state is saved, or when [`CATCH_UP`] internal steps are
+/// pending: the same values, computed in batches that keep the code and the data in the caches.
+#[derive(Clone, Debug)]
+struct Velocity {
+    /// As the acceleration pair's: `lats[cur]` is current, the others are written in turn.
+    lats: [Pair; 3],
+    cur: usize,
+    st: VelScalars,
+    /// Pending communication steps (at most `RUNS`), and their internal steps in all.
+    runs: Vec<Run>,
+    pending: u64,
+}
+
+/// Internal steps that the stresses may lag behind the head acceleration when nothing reads
+/// them ([`Rod::max_strain_so_far`]): at N = 100 and 1 ms steps about 20 communication steps,
+/// 19 ms of simulated time.
+pub const CATCH_UP: u64 = 64;
+/// Communication steps that it may lag behind (each with at least one internal step).
+const RUNS: usize = 64;
+
+/// Magnitudes below which every value of a step, the stresses `beta (u - d)` included, stays
+/// finite with room to spare.
+const LIMIT: f64 = 1e300;
+
+impl Velocity {
+    fn new(nodes: usize) -> Velocity {
+        Velocity {
+            lats: [
+                Pair::at_rest(nodes),
+                Pair::at_rest(nodes),
+                Pair::at_rest(nodes),
+            ],
+            cur: 0,
+            st: VelScalars::REST,
+            runs: Vec::with_capacity(RUNS),
+            pending: 0,
+        }
+    }
+
+    fn reset(&mut self) {
+        self.lats[self.cur].fill_rest();
+        self.st = VelScalars::REST;
+        self.runs.clear();
+        self.pending = 0;
+    }
+
+    /// Queues the internal steps of a communication step; tells whether to catch up now.
+    fn push(&mut self, run: Run) -> bool {
+        self.runs.push(run);
+        self.pending += run.steps;
+        self.pending >= CATCH_UP || self.runs.len() == RUNS
+    }
+
+    /// Takes the pending internal steps.
+    fn catch_up(&mut self, rod: &Fixed) {
+        for i in 0..self.runs.len() {
+            let run = self.runs[i];
+            self.steps(run, rod);
+        }
+        self.runs.clear();
+        self.pending = 0;
+    }
+
+    /// The internal steps of one run, with the stress peak over every lattice but the last.
+    fn steps(&mut self, run: Run, rod: &Fixed) {
+        let grid = rod.grid;
+        let order = kernel::Order::new(self.cur, run.steps);
+        let st = &mut self.st;
+        let s0 = st.step;
+        let mut tracking = kernel::Tracking {
+            beta: grid.coeffs.beta,
+            peak: st.peak,
+            max_abs: st.max_abs_stress,
+            found: None,
+        };
+        let mut hooks = VelHooks {
+            seg: run.seg,
+            grid,
+            s0,
+            half_dt: 0.5 * grid.dt,
+            st,
+        };
+        kernel::velocity(
+            rod.kernel,
+            &grid.coeffs,
+            &mut self.lats,
+            order,
+            &mut hooks,
+            &mut tracking,
+        );
+        self.cur = order.last();
+        self.st.folded = false;
+        self.record(&tracking, s0, rod);
+    }
+
+    /// Takes a new stress peak found from grid step `s0` on into the scalars.
+    fn record(&mut self, tracking: &kernel::Tracking, s0: u64, rod: &Fixed) {
+        let st = &mut self.st;
+        if let Some((node, k)) = tracking.found {
+            st.peak = tracking.peak;
+            st.peak_position = node_position(&rod.grid, &rod.params, node);
+            st.peak_time = rod.grid.grid_time(s0 + k);
+        }
+        st.max_abs_stress = tracking.max_abs;
+    }
+
+    /// Catches up and folds the current lattice's extremes into the peaks.
+    fn settle(&mut self, rod: &Fixed) {
+        self.catch_up(rod);
+        if !self.st.folded {
+            let mut tracking = kernel::Tracking {
+                beta: rod.grid.coeffs.beta,
+                peak: self.st.peak,
+                max_abs: self.st.max_abs_stress,
+                found: None,
+            };
+            let lat = &self.lats[self.cur];
+            tracking.fold(lat.extremes(), lat, 0);
+            self.record(&tracking, self.st.step, rod);
+            self.st.folded = true;
+        }
+    }
+}
+
+/// What the velocity pair's steps need of the rod.
+#[derive(Clone, Copy, Debug)]
+struct Fixed {
+    params: RodParams,
+    grid: Grid,
+    kernel: Kernel,
+}
+
 /// The rod: parameters, committed grid state and the outputs at the communication time.
 #[derive(Clone, Debug)]
 pub struct Rod {
     params: RodParams,
     grid: Grid,
     kernel: Kernel,
-    /// Three lattices: the committed one (`lats[cur]`) and two that the out-of-place update
-    /// alternates between within a communication step, so that the lattice at its start stays
-    /// intact for a rollback without being copied.
-    lats: [Lattice; 3],
+    /// The acceleration pair in three lattices: the committed one (`acc[cur]`) and two that the
+    /// out-of-place update alternates between within a communication step, so that the lattice
+    /// at its start stays intact for a rollback without being copied.
+    acc: [Pair; 3],
     cur: usize,
     st: Scalars,
+    /// The velocity pair, which may lag behind (see [`Velocity`]); behind a cell because
+    /// reading an output that depends on it makes it catch up.
+    vel: RefCell<Velocity>,
     /// Recent corners of the input, for the kink correction of the head acceleration.
     kinks: Corners,
     /// Head acceleration and its rate at the communication time (with the kink correction).
@@ -391,7 +580,7 @@ impl Kink {
 }
 
 impl Rod {
-    /// A rod at rest at `t = 0`. Allocates the lattice; nothing allocates afterwards.
+    /// A rod at rest at `t = 0`. Allocates the lattices; nothing allocates afterwards.
     pub fn new(params: RodParams) -> Result<Rod, ParamError> {
         params.validate()?;
         let grid = Grid::new(&params);
@@ -399,13 +588,14 @@ impl Rod {
             params,
             grid,
             kernel: Kernel::detect(),
-            lats: [
-                Lattice::at_rest(grid.nodes),
-                Lattice::at_rest(grid.nodes),
-                Lattice::at_rest(grid.nodes),
+            acc: [
+                Pair::at_rest(grid.nodes),
+                Pair::at_rest(grid.nodes),
+                Pair::at_rest(grid.nodes),
             ],
             cur: 0,
             st: Scalars::REST,
+            vel: RefCell::new(Velocity::new(grid.nodes)),
             kinks: Corners::new(),
             head: (0.0, 0.0),
             theta: 0.0,
@@ -421,15 +611,44 @@ impl Rod {
         &self.params
     }
 
+    fn fixed(&self) -> Fixed {
+        Fixed {
+            params: self.params,
+            grid: self.grid,
+            kernel: self.kernel,
+        }
+    }
+
+    /// The velocity pair, caught up with the acceleration pair.
+    fn velocity(&self) -> Ref<'_, Velocity> {
+        let fixed = self.fixed();
+        self.vel.borrow_mut().catch_up(&fixed);
+        self.vel.borrow()
+    }
+
+    /// The velocity pair caught up, with the peaks over every lattice.
+    fn settled(&self) -> Ref<'_, Velocity> {
+        let fixed = self.fixed();
+        self.vel.borrow_mut().settle(&fixed);
+        self.vel.borrow()
+    }
+
     /// Changes the viscosity (a tunable parameter) from the current time on.
     pub fn set_viscosity(&mut self, viscosity: f64) -> Result<(), ParamError> {
         params::check_positive("viscosity", "Pa s", viscosity)?;
+        // The pending steps run with the old coefficients.
+        let fixed = self.fixed();
+        self.vel.get_mut().catch_up(&fixed);
         self.params.viscosity = viscosity;
         let old = self.grid.coeffs;
         self.grid = Grid::new(&self.params);
         if self.grid.coeffs != old {
             // The node variables depend on the coefficients; the physical state does not.
-            self.lats[self.cur].convert(&old, &self.grid.coeffs);
+            let vel = self.vel.get_mut();
+            let (acc, vel) = (&mut self.acc[self.cur], &mut vel.lats[vel.cur]);
+            acc.convert(&old, &self.grid.coeffs);
+            vel.convert(&old, &self.grid.coeffs);
+            self.st.bound = acc.max_abs().max(vel.max_abs());
         }
         Ok(())
     }
@@ -447,7 +666,8 @@ impl Rod {
 
     /// Back to rest at `t = 0`, input 0, peaks cleared.
     pub fn reset(&mut self) {
-        self.lats[self.cur].fill_rest();
+        self.acc[self.cur].fill_rest();
+        self.vel.get_mut().reset();
         self.st = Scalars::REST;
         self.kinks.clear();
         self.update_outputs();
@@ -488,26 +708,31 @@ impl Rod {
         }
         // The same input function again (a host that sets a held input at every step): nothing
         // to do, and nothing to look at.
-        if derivative == self.st.slope && value == self.st.input_at(self.st.time) {
+        let seg = &self.st.seg;
+        if derivative == seg.slope && value == seg.input_at(self.st.time) {
             return Ok(());
         }
         let (_, theta) = self.position(self.st.time);
         self.record_kink(theta, value, derivative);
-        // A segment that starts on a grid time starts exactly there, so that steps that are multiples of dt give bit-identical grid values
-        // whatever their lengths.
-        (self.st.seg_t0, self.st.seg_dv0) = if theta == 0.0 {
+        // A segment that starts on a grid time starts exactly there, so that steps that are
+        // multiples of dt give bit-identical grid values whatever their lengths.
+        let (t0, dv0) = if theta == 0.0 {
             (self.grid_time(), 0.0)
         } else {
             (self.st.time, self.base_increment(self.st.time))
         };
-        self.st.seg_g0 = value;
-        self.st.slope = derivative;
+        self.st.seg = Segment {
+            t0,
+            dv0,
+            g0: value,
+            slope: derivative,
+        };
         Ok(())
     }
 
     /// The input `(value, derivative)` at the current time.
     pub fn input(&self) -> (f64, f64) {
-        (self.st.input_at(self.st.time), self.st.slope)
+        (self.st.seg.input_at(self.st.time), self.st.seg.slope)
     }
 
     /// Advances the communication time by `h` seconds. On error nothing changes.
@@ -517,23 +742,121 @@ impl Rod {
             return Err(self.invalid_step(h));
         }
         let (last, _) = self.position(target);
-        let saved_scalars = self.st;
-        let saved_outputs = (self.head, self.theta, self.prov_dv);
-        let start = self.cur;
-        let stepping = last > self.st.step;
-        if stepping {
-            let finite;
-            (self.cur, finite) = self.grid_steps_to(last);
-            if !finite {
-                return Err(self.roll_back(start, saved_scalars, saved_outputs, h));
+        let mut saved = Saved {
+            cur: self.cur,
+            st: self.st,
+            outputs: (self.head, self.theta, self.prov_dv),
+            vel: None,
+        };
+        let steps = last.saturating_sub(self.st.step);
+        let mut deferred = false;
+        if steps > 0 {
+            if self.grow_bound(last) {
+                // Far from overflow: nothing can become non-finite, and the velocity pair can
+                // wait.
+                self.accelerate(last);
+                deferred = true;
+            } else {
+                self.st = saved.st;
+                if !self.checked_steps(last, &mut saved) {
+                    return Err(self.roll_back(saved, h));
+                }
             }
         }
         self.st.time = target;
         self.update_outputs();
-        if !self.outputs_finite() {
-            return Err(self.roll_back(start, saved_scalars, saved_outputs, h));
+        if !(self.head.0.is_finite() && self.head.1.is_finite()) {
+            return Err(self.roll_back(saved, h));
+        }
+        if deferred {
+            let run = Run {
+                seg: saved.st.seg,
+                steps,
+            };
+            if self.vel.get_mut().push(run) {
+                let fixed = self.fixed();
+                self.vel.get_mut().catch_up(&fixed);
+            }
         }
         Ok(())
+    }
+
+    /// Raises the bound of `|u|`, `|d|` (and of the compression) over the internal steps up to
+    /// grid step `last`, and tells whether it stays below [`LIMIT`] (the stresses included).
+    /// Every internal step adds at most `2 |g|` to the acceleration pair's bound and `|dV|` to
+    /// the velocity pair's (see `kernel`), and rounding a relative `4 eps` at most; the input is
+    /// linear over the step, so its largest magnitude is at an end.
+    fn grow_bound(&mut self, last: u64) -> bool {
+        let st = &mut self.st;
+        let n = (last - st.step) as f64;
+        let (seg, dt) = (st.seg, self.grid.dt);
+        let g = seg
+            .g0
+            .abs()
+            .max(seg.input_at(self.grid.grid_time(st.step + 1)).abs())
+            .max(seg.input_at(self.grid.grid_time(last)).abs());
+        let rounding = 1.0 + 1e-15 * n;
+        st.bound = (st.bound + n * (2.0 + dt) * g + seg.dv0.abs()) * rounding;
+        // The compression adds dt (v(0) - v(L)) per step, |v(0) - v(L)| <= bound.
+        st.bound_compression = (st.bound_compression + n * dt * st.bound) * rounding;
+        st.bound * (1.0 + self.grid.coeffs.beta) <= LIMIT && st.bound_compression <= LIMIT
+    }
+
+    /// The acceleration pair's internal steps up to grid step `last`, from the committed lattice
+    /// into the two others, with the head acceleration's peak.
+    fn accelerate(&mut self, last: u64) {
+        let order = kernel::Order::new(self.cur, last - self.st.step);
+        let mut hooks = AccHooks {
+            seg: self.st.seg,
+            grid: self.grid,
+            s0: self.st.step,
+            peak: (self.st.peak_head, self.st.peak_head_time),
+        };
+        kernel::accelerate(
+            self.kernel,
+            &self.grid.coeffs,
+            &mut self.acc,
+            order,
+            &mut hooks,
+        );
+        (self.st.peak_head, self.st.peak_head_time) = hooks.peak;
+        self.st.step = last;
+        self.cur = order.last();
+    }
+
+    /// The internal steps up to grid step `last` for both pairs at once, checking the final
+    /// lattices for non-finite values: for a step whose bound is near overflow. Whether they
+    /// are finite; `saved` gets the velocity pair's state to roll back to.
+    #[cold]
+    #[inline(never)]
+    fn checked_steps(&mut self, last: u64, saved: &mut Saved) -> bool {
+        let fixed = self.fixed();
+        let seg = self.st.seg;
+        let vel = self.vel.get_mut();
+        vel.catch_up(&fixed);
+        saved.vel = Some((vel.cur, vel.st));
+        self.accelerate(last);
+        let vel = self.vel.get_mut();
+        let run = Run {
+            seg,
+            steps: last - vel.st.step,
+        };
+        vel.steps(run, &fixed);
+        let lat = &vel.lats[vel.cur];
+        let ext = kernel::finish(&self.acc[self.cur], lat);
+        let mut tracking = kernel::Tracking {
+            beta: fixed.grid.coeffs.beta,
+            peak: vel.st.peak,
+            max_abs: vel.st.max_abs_stress,
+            found: None,
+        };
+        tracking.fold((ext.min, ext.max), lat, 0);
+        vel.record(&tracking, vel.st.step, &fixed);
+        vel.st.folded = true;
+        let finite = ext.finite && vel.st.base_v.is_finite() && vel.st.compression.is_finite();
+        self.st.bound = ext.max_abs;
+        self.st.bound_compression = vel.st.compression.abs();
+        finite
     }
 
     // Error paths out of line: the step that runs stays short.
@@ -550,21 +873,19 @@ impl Rod {
     /// Restores the state at the start of a communication step that failed.
     #[cold]
     #[inline(never)]
-    fn roll_back(
-        &mut self,
-        start: usize,
-        saved: Scalars,
-        outputs: ((f64, f64), f64, f64),
-        h: f64,
-    ) -> StepError {
-        self.cur = start;
-        self.st = saved;
-        (self.head, self.theta, self.prov_dv) = outputs;
+    fn roll_back(&mut self, saved: Saved, h: f64) -> StepError {
+        self.cur = saved.cur;
+        self.st = saved.st;
+        (self.head, self.theta, self.prov_dv) = saved.outputs;
+        if let Some((cur, st)) = saved.vel {
+            let vel = self.vel.get_mut();
+            (vel.cur, vel.st) = (cur, st);
+        }
         self.lazy = OnceCell::new();
+        let t = saved.st.time;
         StepError::NonFinite(format!(
-            "the step from t = {} s by {h} s would make the solution non-finite; \
-             the state is kept at t = {} s",
-            saved.time, saved.time
+            "the step from t = {t} s by {h} s would make the solution non-finite; \
+             the state is kept at t = {t} s"
         ))
     }
 
@@ -586,65 +907,57 @@ impl Rod {
     }
 
     /// Running extremes since the last reset.
-    pub fn peaks(&self) -> &Peaks {
-        &self.st.peaks
+    pub fn peaks(&self) -> Peaks {
+        let vel = self.settled();
+        Peaks {
+            head_acceleration: self.st.peak_head,
+            head_acceleration_time: self.st.peak_head_time,
+            compressive_stress: vel.st.peak,
+            compressive_stress_position: vel.st.peak_position,
+            compressive_stress_time: vel.st.peak_time,
+        }
     }
 
     /// Largest elastic strain `|sigma| / E` seen so far; the model assumes small strains.
     pub fn max_strain(&self) -> f64 {
-        self.st.max_abs_stress / self.params.youngs_modulus
+        self.settled().st.max_abs_stress / self.params.youngs_modulus
     }
 
-    /// The committed lattice.
-    fn lat(&self) -> &Lattice {
-        &self.lats[self.cur]
+    /// [`Rod::max_strain`] over the grid times that the velocity pair has reached, without
+    /// making it catch up (for a check after every step that must not undo the batching): at
+    /// most [`CATCH_UP`] internal steps behind.
+    pub fn max_strain_so_far(&self) -> f64 {
+        self.vel.borrow().st.max_abs_stress / self.params.youngs_modulus
     }
 
     /// `p` of one pair at every node.
-    fn p_profile(&self, u: &[f64], d: &[f64]) -> Vec<f64> {
+    fn p_profile(&self, lat: &Pair) -> Vec<f64> {
         let c = &self.grid.coeffs;
-        u.iter().zip(d).map(|(&u, &d)| c.p(u, d)).collect()
+        lat.u.iter().zip(&lat.d).map(|(&u, &d)| c.p(u, d)).collect()
     }
 
     /// `q` of one pair at every node.
-    fn q_profile(&self, u: &[f64], d: &[f64]) -> Vec<f64> {
+    fn q_profile(&self, lat: &Pair) -> Vec<f64> {
         let c = &self.grid.coeffs;
-        u.iter().zip(d).map(|(&u, &d)| c.q(u, d)).collect()
+        lat.u.iter().zip(&lat.d).map(|(&u, &d)| c.q(u, d)).collect()
     }
 
     /// Nodal stresses `sigma(i dx)` at the last grid time, in Pa.
     pub fn stress_profile(&self) -> Vec<f64> {
-        self.q_profile(&self.lat().u2, &self.lat().d2)
+        let vel = self.velocity();
+        self.q_profile(&vel.lats[vel.cur])
     }
 
     /// Nodal accelerations at the last grid time, in m/s2.
     pub fn acceleration_profile(&self) -> Vec<f64> {
-        self.p_profile(&self.lat().u1, &self.lat().d1)
+        self.p_profile(&self.acc[self.cur])
     }
 
     /// Nodal stress rates at the last grid time, in Pa/s.
     pub fn stress_rate_profile(&self) -> Vec<f64> {
-        self.q_profile(&self.lat().u1, &self.lat().d1)
+        self.q_profile(&self.acc[self.cur])
     }
 
-    /// Copies the whole state (and the parameters) of `other`; no allocation when both have the
-    /// same number of cells.
-    pub fn copy_state_from(&mut self, other: &Rod) {
-        self.params = other.params;
-        self.grid = other.grid;
-        let (cur, nodes) = (self.cur, self.grid.nodes);
-        for (i, lat) in self.lats.iter_mut().enumerate() {
-            if i == cur || lat.u1.len() != nodes {
-                lat.copy_from(other.lat());
-            }
-        }
-        self.st = other.st;
-        self.kinks.clone_from(&other.kinks);
-        self.head = other.head;
-        self.theta = other.theta;
-        self.prov_dv = other.prov_dv;
-        self.lazy = other.lazy.clone();
-    }
     /// Remembers the corner that a new input makes with the continuation of the old one, when it
     /// is large enough to show in the head acceleration between grid times.
     fn record_kink(&mut self, theta: f64, value: f64, derivative: f64) {
@@ -653,15 +966,15 @@ impl Rod {
         } else {
             self.st.time
         };
-        let mut jump = value - self.st.input_at(self.st.time);
-        let mut slope = derivative - self.st.slope;
+        let mut jump = value - self.st.seg.input_at(self.st.time);
+        let mut slope = derivative - self.st.seg.slope;
         // Hosts often set the value and then its derivative at the same communication point:
         // both changes make one corner.
         if let Some(last) = self.kinks.take(t, self.params.wave_travel_time()) {
             jump += last.jump;
             slope += last.slope;
         }
-        let scale = value.abs().max(self.st.input_at(self.st.time).abs());
+        let scale = value.abs().max(self.st.seg.input_at(self.st.time).abs());
         if jump.abs() + slope.abs() * self.grid.dt <= 1e-12 * scale {
             return;
         }
@@ -751,78 +1064,26 @@ impl Rod {
     /// Exact increment `V(t) - V(grid time)` of the base velocity for `t` in
     /// `[grid time, next grid time]`, integrating the linear input of the current segment.
     fn base_increment(&self, t: f64) -> f64 {
-        self.st.increment(self.grid_time(), t)
+        self.st.seg.increment(self.grid_time(), t)
     }
 
     /// Base velocity `v(0)` at the last grid time, in m/s.
     pub fn base_velocity(&self) -> f64 {
-        self.st.base_v
+        self.velocity().st.base_v
     }
 
     /// Nodal velocities relative to the base, `v(x) - v(0)`, at the last grid time, in m/s.
     pub fn relative_velocity_profile(&self) -> Vec<f64> {
-        self.p_profile(&self.lat().u2, &self.lat().d2)
+        let vel = self.velocity();
+        self.p_profile(&vel.lats[vel.cur])
     }
 
-    /// Runs the internal steps up to grid step `last` from the committed lattice into the two
-    /// others (the committed one stays intact for a rollback), with the peaks over every lattice;
-    /// returns the lattice reached and whether it is finite.
-    fn grid_steps_to(&mut self, last: u64) -> (usize, bool) {
-        let Rod {
-            lats,
-            st,
-            grid,
-            kernel,
-            cur,
-            params,
-            ..
-        } = self;
-        let s0 = st.step;
-        let order = kernel::Order::new(*cur, last - s0);
-        let seg = *st;
-        let grid = *grid;
-        let t = |k: u64| grid.grid_time(s0 + k);
-        let mut tracking = kernel::Tracking {
-            beta: grid.coeffs.beta,
-            peak: st.peaks.compressive_stress,
-            max_abs: st.max_abs_stress,
-            found: None,
-        };
-        let mut hooks = StepHooks {
-            seg,
-            grid,
-            s0,
-            half_dt: 0.5 * grid.dt,
-            st,
-        };
-        kernel::run(
-            *kernel,
-            &grid.coeffs,
-            lats,
-            order,
-            &mut hooks,
-            &mut tracking,
-        );
-        let st = hooks.st;
-        let reached = order.last();
-        let ext = kernel::finish(*kernel, &lats[reached]);
-        tracking.fold((ext.min, ext.max), &lats[reached], order.steps);
-        if let Some((node, k)) = tracking.found {
-            let pk = &mut st.peaks;
-            pk.compressive_stress = tracking.peak;
-            pk.compressive_stress_position = node_position(&grid, params, node);
-            pk.compressive_stress_time = t(k);
-        }
-        st.max_abs_stress = tracking.max_abs;
-        (reached, ext.finite)
-    }
-
-    /// Stress at node `i` one grid step after the committed state, from the committed state and
+    /// Stress at node `i` one grid step after the caught-up velocity lattice `lat`, from it and
     /// the base velocity's provisional increment `dv` (the kernel's formulas, for one node).
-    fn provisional_stress(&self, i: usize, dv: f64) -> f64 {
+    fn provisional_stress(&self, lat: &Pair, i: usize, dv: f64) -> f64 {
         let n = self.grid.nodes - 1;
-        let (c, lat) = (&self.grid.coeffs, self.lat());
-        let (u, d) = (&lat.u2, &lat.d2);
+        let c = &self.grid.coeffs;
+        let (u, d) = (&lat.u, &lat.d);
         if i == 0 {
             // The incoming u'[0] (before the shift) against the base's p = dv.
             2.0 * c.beta * (c.leftward(u[1], d[1]) - dv)
@@ -840,9 +1101,9 @@ impl Rod {
         let (_, theta) = self.position(self.st.time);
         let (kink, kink_rate) = self.kink_correction(theta);
         let c = self.grid.coeffs;
-        let lat = &self.lats[self.cur];
-        let grid = lat.d1[n];
-        let prov = c.rightward(lat.u1[n - 1], lat.d1[n - 1]);
+        let lat = &self.acc[self.cur];
+        let grid = lat.d[n];
+        let prov = c.rightward(lat.u[n - 1], lat.d[n - 1]);
         let value = if theta == 0.0 {
             grid
         } else {
@@ -853,9 +1114,9 @@ impl Rod {
         self.prov_dv = self.base_increment(self.grid.grid_time(self.st.step + 1));
         self.head = (value, rate);
         self.lazy = OnceCell::new();
-        if theta > 0.0 && value > self.st.peaks.head_acceleration {
-            self.st.peaks.head_acceleration = value;
-            self.st.peaks.head_acceleration_time = self.st.time;
+        if theta > 0.0 && value > self.st.peak_head {
+            self.st.peak_head = value;
+            self.st.peak_head_time = self.st.time;
         }
     }
 
@@ -866,34 +1127,35 @@ impl Rod {
         let n = self.grid.nodes - 1;
         let theta = self.theta;
         let c = self.grid.coeffs;
-        let lat = self.lat();
-        let head_w = lat.d2[n];
+        let vel = self.velocity();
+        let (lat, vs) = (&vel.lats[vel.cur], &vel.st);
+        let head_w = lat.d[n];
         // Values at the committed grid time.
         let mut grid = Outputs {
             head_acceleration: self.head.0,
-            head_velocity: self.st.base_v + head_w,
+            head_velocity: vs.base_v + head_w,
             stress: [0.0; STATIONS],
-            compression: self.st.compression,
+            compression: vs.compression,
         };
         // Provisional values one grid step later, from the input at the communication time
         // extrapolated.
         let dv = self.prov_dv;
-        let next_w = c.rightward(lat.u2[n - 1], lat.d2[n - 1]) - dv;
+        let next_w = c.rightward(lat.u[n - 1], lat.d[n - 1]) - dv;
         let mut prov = Outputs {
             head_acceleration: self.head.0,
-            head_velocity: (self.st.base_v + dv) + next_w,
+            head_velocity: (vs.base_v + dv) + next_w,
             stress: [0.0; STATIONS],
-            compression: self.st.compression + 0.5 * self.grid.dt * (-head_w - next_w),
+            compression: vs.compression + 0.5 * self.grid.dt * (-head_w - next_w),
         };
         for (j, &(i0, w)) in self.grid.stations.iter().enumerate() {
             if w == 0.0 {
-                grid.stress[j] = c.q(lat.u2[i0], lat.d2[i0]);
-                prov.stress[j] = self.provisional_stress(i0, dv);
+                grid.stress[j] = c.q(lat.u[i0], lat.d[i0]);
+                prov.stress[j] = self.provisional_stress(lat, i0, dv);
             } else {
-                grid.stress[j] = (1.0 - w) * c.q(lat.u2[i0], lat.d2[i0])
-                    + w * c.q(lat.u2[i0 + 1], lat.d2[i0 + 1]);
-                prov.stress[j] = (1.0 - w) * self.provisional_stress(i0, dv)
-                    + w * self.provisional_stress(i0 + 1, dv);
+                grid.stress[j] =
+                    (1.0 - w) * c.q(lat.u[i0], lat.d[i0]) + w * c.q(lat.u[i0 + 1], lat.d[i0 + 1]);
+                prov.stress[j] = (1.0 - w) * self.provisional_stress(lat, i0, dv)
+                    + w * self.provisional_stress(lat, i0 + 1, dv);
             }
         }
 
@@ -924,54 +1186,54 @@ impl Rod {
     fn lazy_outputs(&self) -> &(Outputs, Outputs) {
         self.lazy.get_or_init(|| self.compute_outputs())
     }
-
-    /// Whether the outputs computed every step, and the scalars the others come from, are
-    /// finite (the lattice is checked by `kernel::finish`).
-    fn outputs_finite(&self) -> bool {
-        [
-            self.head.0,
-            self.head.1,
-            self.st.base_v,
-            self.st.compression,
-        ]
-        .iter()
-        .all(|x| x.is_finite())
-    }
 }
 
-/// The rod's side of a communication step's internal steps (see [`kernel::Hooks`]).
-struct StepHooks<'a> {
-    /// The scalars at the start (for the input segment).
-    seg: Scalars,
+/// What a failed step rolls back to: the acceleration pair's lattice and scalars, the outputs,
+/// and the velocity pair's when the step took it along.
+#[derive(Clone, Copy)]
+struct Saved {
+    cur: usize,
+    st: Scalars,
+    outputs: ((f64, f64), f64, f64),
+    vel: Option<(usize, VelScalars)>,
+}
+
+/// The rod's side of the acceleration pair's internal steps.
+struct AccHooks {
+    seg: Segment,
     grid: Grid,
     /// Grid steps committed at the start.
     s0: u64,
-    half_dt: f64,
-    st: &'a mut Scalars,
+    /// The head acceleration's peak and its time.
+    peak: (f64, f64),
 }
 
-impl StepHooks<'_> {
-    fn t(&self, k: u64) -> f64 {
-        self.grid.grid_time(self.s0 + k)
-    }
-}
-
-impl kernel::Hooks for StepHooks<'_> {
+impl kernel::AccelerationHooks for AccHooks {
     fn base_a(&self, k: u64) -> f64 {
-        self.seg.input_at(self.t(k + 1))
-    }
-
-    fn dv(&self, k: u64) -> f64 {
-        self.seg.increment(self.t(k), self.t(k + 1))
+        self.seg.input_at(self.grid.grid_time(self.s0 + k + 1))
     }
 
     fn head(&mut self, k: u64, a: f64) {
-        let t = self.t(k + 1);
-        let pk = &mut self.st.peaks;
-        if a > pk.head_acceleration {
-            pk.head_acceleration = a;
-            pk.head_acceleration_time = t;
+        if a > self.peak.0 {
+            self.peak = (a, self.grid.grid_time(self.s0 + k + 1));
         }
+    }
+}
+
+/// The rod's side of the velocity pair's internal steps.
+struct VelHooks<'a> {
+    seg: Segment,
+    grid: Grid,
+    /// The velocity pair's grid steps at the start.
+    s0: u64,
+    half_dt: f64,
+    st: &'a mut VelScalars,
+}
+
+impl kernel::VelocityHooks for VelHooks<'_> {
+    fn dv(&self, k: u64) -> f64 {
+        let t = |k: u64| self.grid.grid_time(self.s0 + k);
+        self.seg.increment(t(k), t(k + 1))
     }
 
     fn velocity(&mut self, dv: f64, before: f64, after: f64) {

@@ -1,16 +1,17 @@
 //! The rod's state as bytes, for FMU states that outlive the process.
 //!
 //! Layout (little endian): the parameters, the scalar state, the outputs and their rates, the
-//! four nodal arrays (the kernel's node variables `u1, d1, u2, d2`, so that a restored state
-//! continues bit for bit), then the remembered input corners in order of arrival (a count, then
+//! four nodal arrays (the kernel's node variables `u, d` of the acceleration pair, then of the
+//! velocity pair, caught up, so that a restored state continues bit for bit), then the remembered input corners in order of arrival (a count, then
 //! `t`, jump, slope, next arrival and its count `j` each). The caller (the FMU instance) adds a
 //! version and a checksum around it; here every read is bounds-checked and every decoded value
 //! is validated before anything is changed, so a truncated or foreign byte string leaves the rod
 //! untouched.
 
-use super::kernel::Lattice;
+use super::kernel::Pair;
 use super::{
-    Corners, Grid, Kink, Material, Outputs, Peaks, Rod, RodParams, Scalars, KINKS, STATIONS,
+    Corners, Grid, Kink, Material, Outputs, Rod, RodParams, Scalars, Segment, VelScalars, KINKS,
+    STATIONS,
 };
 use std::cell::OnceCell;
 use std::collections::VecDeque;
@@ -100,30 +101,33 @@ impl Rod {
         out.extend_from_slice(&u64::from(p.cells).to_le_bytes());
         put_f64(out, 0.0); // reserved for the next materials' extra constant
 
-        let s = &self.st;
+        // The outputs first: they borrow the velocity pair themselves.
+        let (outputs, rates) = *self.lazy_outputs();
+        let vel = self.settled();
+        let (s, v) = (&self.st, &vel.st);
         out.extend_from_slice(&s.step.to_le_bytes());
         for x in [
             s.time,
-            s.seg_t0,
-            s.seg_dv0,
-            s.base_v,
-            s.base_v_lo,
-            s.seg_g0,
-            s.slope,
-            s.compression,
-            s.peaks.head_acceleration,
-            s.peaks.head_acceleration_time,
-            s.peaks.compressive_stress,
-            s.peaks.compressive_stress_position,
-            s.peaks.compressive_stress_time,
-            s.max_abs_stress,
+            s.seg.t0,
+            s.seg.dv0,
+            v.base_v,
+            v.base_v_lo,
+            s.seg.g0,
+            s.seg.slope,
+            v.compression,
+            s.peak_head,
+            s.peak_head_time,
+            v.peak,
+            v.peak_position,
+            v.peak_time,
+            v.max_abs_stress,
         ] {
             put_f64(out, x);
         }
-        let (outputs, rates) = self.lazy_outputs();
-        put_outputs(out, outputs);
-        put_outputs(out, rates);
-        for arr in self.lat().arrays() {
+        put_outputs(out, &outputs);
+        put_outputs(out, &rates);
+        let (acc, lat) = (&self.acc[self.cur], &vel.lats[vel.cur]);
+        for arr in [&acc.u, &acc.d, &lat.u, &lat.d] {
             for &x in arr.iter() {
                 put_f64(out, x);
             }
@@ -203,30 +207,39 @@ impl Rod {
         for x in f.iter_mut() {
             *x = r.f64()?;
         }
+        let (acc_nodes, vel_nodes) = (
+            Pair::at_rest(self.grid.nodes),
+            Pair::at_rest(self.grid.nodes),
+        );
         let st = Scalars {
             step,
             time: f[0],
-            seg_t0: f[1],
-            seg_dv0: f[2],
+            seg: Segment {
+                t0: f[1],
+                dv0: f[2],
+                g0: f[5],
+                slope: f[6],
+            },
+            peak_head: f[8],
+            peak_head_time: f[9],
+            bound: 0.0,
+            bound_compression: f[7].abs(),
+        };
+        let vst = VelScalars {
+            step,
             base_v: f[3],
             base_v_lo: f[4],
-            seg_g0: f[5],
-            slope: f[6],
             compression: f[7],
-            peaks: Peaks {
-                head_acceleration: f[8],
-                head_acceleration_time: f[9],
-                compressive_stress: f[10],
-                compressive_stress_position: f[11],
-                compressive_stress_time: f[12],
-            },
+            peak: f[10],
+            peak_position: f[11],
+            peak_time: f[12],
             max_abs_stress: f[13],
+            folded: true,
         };
         let outputs = r.outputs()?;
         let rates = r.outputs()?;
-        let nodes = self.grid.nodes;
-        let mut lat = Lattice::at_rest(nodes);
-        for arr in lat.arrays_mut() {
+        let (mut acc, mut lat) = (acc_nodes, vel_nodes);
+        for arr in [&mut acc.u, &mut acc.d, &mut lat.u, &mut lat.d] {
             for x in arr.iter_mut() {
                 *x = r.f64()?;
             }
@@ -252,7 +265,7 @@ impl Rod {
             }
             corners.push_back(k);
         }
-        if !(f.iter().all(|x| x.is_finite()) && lat.is_finite()) {
+        if !(f.iter().all(|x| x.is_finite()) && acc.is_finite() && lat.is_finite()) {
             return Err(StateError("rod state holds non-finite numbers".into()));
         }
         let grid = Grid::new(&params);
@@ -265,8 +278,14 @@ impl Rod {
 
         self.params = params;
         self.grid = grid;
-        self.lats[self.cur] = lat;
-        self.st = st;
+        let bound = acc.max_abs().max(lat.max_abs());
+        self.acc[self.cur] = acc;
+        self.st = Scalars { bound, ..st };
+        let vel = self.vel.get_mut();
+        vel.lats[vel.cur] = lat;
+        vel.st = vst;
+        vel.runs.clear();
+        vel.pending = 0;
         self.kinks = Corners { list: corners };
         self.theta = self.position(st.time).1;
         self.prov_dv = self.base_increment(self.grid.grid_time(st.step + 1));
