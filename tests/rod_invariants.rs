@@ -348,6 +348,7 @@ fn every_compiled_kernel_gives_the_portable_bits() {
             assert_eq!(a.outputs(), b.outputs(), "{what}");
             assert_eq!(a.output_rates(), b.output_rates(), "{what}");
             assert_eq!(a.peaks(), b.peaks(), "{what}");
+            assert_eq!(a.max_strain().to_bits(), b.max_strain().to_bits(), "{what}");
             for (x, y) in [
                 (a.stress_profile(), b.stress_profile()),
                 (a.relative_velocity_profile(), b.relative_velocity_profile()),

@@ -52,9 +52,10 @@
 //! it; only when the bound gets near overflow does it run [`finish`], which checks the lattices
 //! themselves.
 //!
-//! The same Rust code is compiled twice, for baseline x86-64 and with AVX2 enabled (chosen at
-//! run time); the compiler vectorises it, and since Rust never contracts to fused multiply-adds
-//! both variants execute the same IEEE operations in the same order and give identical bits.
+//! Two variants run the update, chosen at run time: portable Rust for baseline x86-64 (the
+//! reference) and explicit AVX2 for CPUs that have it. Rust never contracts to fused
+//! multiply-adds, so both execute the same IEEE operations on every element in the same order
+//! and give identical bits (tested for every remainder of the vector chunks).
 
 /// Update coefficients of one internal step, derived from the material law.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -234,13 +235,19 @@ impl Order {
     }
 
     /// `(from, to)` of internal step `k` (0-based).
-    #[inline(always)]
     pub fn at(&self, k: u64) -> (usize, usize) {
         match k {
             0 => (self.start, self.a),
             k if k % 2 == 1 => (self.a, self.b),
             _ => (self.b, self.a),
         }
+    }
+
+    /// `(from, to)` of the internal step after the one from `from` to `to`: the same as
+    /// [`Order::at`] of the next step, without the division.
+    #[inline(always)]
+    pub fn after(&self, _from: usize, to: usize) -> (usize, usize) {
+        (to, if to == self.a { self.b } else { self.a })
     }
 }
 
@@ -369,13 +376,14 @@ fn accelerate_impl<const V: u8>(
     hooks: &mut impl AccelerationHooks,
 ) {
     let n = pairs[0].u.len() - 1;
+    let (mut from, mut to) = (order.start, order.a);
     for k in 0..order.steps {
-        let (from, to) = order.at(k);
         let (old, new) = two(pairs, from, to);
         let (u, d) = (&mut new.u, &mut new.d);
         sweep::<false, false, V>(c.e, (&old.u, &old.d), (u, d), hooks.base_a(k), 0.0);
         // At the free head a = u = d.
         hooks.head(k, new.d[n]);
+        (from, to) = order.after(from, to);
     }
 }
 
@@ -388,8 +396,8 @@ fn velocity_impl<const V: u8>(
     tracking: &mut Tracking,
 ) {
     let n = pairs[0].u.len() - 1;
+    let (mut from, mut to) = (order.start, order.a);
     for k in 0..order.steps {
-        let (from, to) = order.at(k);
         let (old, new) = two(pairs, from, to);
         let (u, d) = (&mut new.u, &mut new.d);
         let dv = hooks.dv(k);
@@ -400,6 +408,7 @@ fn velocity_impl<const V: u8>(
         let ext = sweep::<true, true, V>(c.e, (&old.u, &old.d), (u, d), 0.0, dv);
         tracking.fold(ext, old, k);
         hooks.velocity(dv, before, -new.d[n]);
+        (from, to) = order.after(from, to);
     }
 }
 
@@ -432,14 +441,14 @@ pub(crate) fn finish(acc: &Pair, vel: &Pair) -> Extremes {
 /// folds are idempotent, so the overlap computes the same values twice and changes nothing.
 #[inline(always)]
 fn for_chunks(len: usize, mut chunk: impl FnMut(usize)) {
+    // A plain counted loop (an add, a compare and a branch a chunk), then the last chunk.
+    let last = len - LANES;
     let mut o = 0;
-    loop {
+    while o < last {
         chunk(o);
-        if o + LANES >= len {
-            break;
-        }
-        o = (o + LANES).min(len - LANES);
+        o += LANES;
     }
+    chunk(last);
 }
 
 /// Lanes of the per-lane extremes: two AVX2 vectors of four, for two independent chains.
@@ -494,12 +503,33 @@ impl Acc {
 #[inline(always)]
 fn sweep<const SHIFT: bool, const TRACK: bool, const V: u8>(
     e: f64,
+    old: (&[f64], &[f64]),
+    new: (&mut [f64], &mut [f64]),
+    base: f64,
+    shift: f64,
+) -> (f64, f64) {
+    #[cfg(target_arch = "x86_64")]
+    if V == AVX2 && old.0.len() >= LANES + 2 {
+        // SAFETY: V is AVX2 only inside the `avx2` module's entry points, which run on CPUs
+        // that were checked to have AVX2.
+        return unsafe { avx2::sweep::<SHIFT, TRACK>(e, old, new, base, shift) };
+    }
+    portable_sweep::<SHIFT, TRACK>(e, old, new, base, shift)
+}
+
+/// [`sweep`] in portable code: the reference for the operations and their order.
+#[inline(always)]
+fn portable_sweep<const SHIFT: bool, const TRACK: bool>(
+    e: f64,
     (ou, od): (&[f64], &[f64]),
     (nu, nd): (&mut [f64], &mut [f64]),
     base: f64,
     shift: f64,
 ) -> (f64, f64) {
-    let n = ou.len() - 1;
+    // One check of every length up front, so that the indexing below needs none.
+    let len = ou.len();
+    assert!(len >= 2 && od.len() == len && nu.len() == len && nd.len() == len);
+    let n = len - 1;
     let mut acc = Acc::EMPTY;
     // Interior nodes j = 1 ..= n - 1 send u' to j - 1 and d' to j + 1.
     let m = n - 1;
@@ -512,13 +542,7 @@ fn sweep<const SHIFT: bool, const TRACK: bool, const V: u8>(
             left,
             right,
         };
-        match V {
-            // SAFETY: V is AVX2 only inside the `avx2` module's entry points, which run on CPUs
-            // that were checked to have AVX2.
-            #[cfg(target_arch = "x86_64")]
-            AVX2 => unsafe { avx2::interior::<SHIFT, TRACK>(e, shift, io, &mut acc) },
-            _ => interior::<SHIFT, TRACK>(e, shift, io, &mut acc),
-        }
+        interior::<SHIFT, TRACK>(e, shift, io, &mut acc);
     }
     // The boundary nodes send one way only: the base to node 1, the head to node n - 1.
     let (_, to_right, x0) = send::<SHIFT>(e, shift, ou[0], od[0]);
@@ -584,15 +608,14 @@ fn interior<const SHIFT: bool, const TRACK: bool>(
     for_chunks(m, |o| (0..LANES).for_each(|l| node(o + l, l)));
 }
 
-/// The AVX2 variants: whole communication steps (so that the check for AVX2 is made once per
-/// pair and communication step), and the chunked loops with the same operations per element,
-/// four lanes per instruction, two registers per chunk of `LANES` (`min_pd(x, m)` is
-/// `x < m ? x : m` and `max_pd(x, m)` is `x > m ? x : m`, as in `Acc::fold`).
+/// The AVX2 variants: the internal steps of a pair (so that the check for AVX2 is made once per
+/// call), and the sweep with the same operations per element as the portable one, four lanes
+/// per instruction, two registers per chunk of `LANES` (`min_pd(x, m)` is `x < m ? x : m` and
+/// `max_pd(x, m)` is `x > m ? x : m`, as in `Acc::fold`).
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::{
-        for_chunks, Acc, AccelerationHooks, Coeffs, Interior, Order, Pair, Tracking, VelocityHooks,
-        LANES,
+        for_chunks, AccelerationHooks, Coeffs, Order, Pair, Tracking, VelocityHooks, LANES,
     };
     use std::arch::x86_64::*;
 
@@ -617,31 +640,37 @@ mod avx2 {
         super::velocity_impl::<{ super::AVX2 }>(c, pairs, order, hooks, tracking);
     }
 
+    /// The whole of [`super::sweep`] for at least `LANES + 2` nodes, in one function without
+    /// the portable code's intermediate structures: the interior in chunks of `LANES` (two
+    /// registers of four), the boundaries in the same scalar code as the portable variant, and
+    /// the extremes reduced in registers. Each element goes through the same operations in the
+    /// same order; the extremes are the same values (a minimum does not depend on the order).
     #[target_feature(enable = "avx2")]
-    pub(super) fn interior<const SHIFT: bool, const TRACK: bool>(
+    pub(super) fn sweep<const SHIFT: bool, const TRACK: bool>(
         e: f64,
+        (ou, od): (&[f64], &[f64]),
+        (nu, nd): (&mut [f64], &mut [f64]),
+        base: f64,
         shift: f64,
-        io: Interior<'_>,
-        acc: &mut Acc,
-    ) {
-        let m = io.su.len();
-        if m < LANES {
-            return super::interior::<SHIFT, TRACK>(e, shift, io, acc);
-        }
-        assert!(io.sd.len() == m && io.left.len() == m && io.right.len() == m);
+    ) -> (f64, f64) {
+        let len = ou.len();
+        assert!(len >= LANES + 2 && od.len() == len && nu.len() == len && nd.len() == len);
+        let (n, m) = (len - 1, len - 2);
         let (ev, sv) = (_mm256_set1_pd(e), _mm256_set1_pd(shift));
         let (mut mn, mut mx) = (
             [_mm256_set1_pd(f64::INFINITY); 2],
             [_mm256_set1_pd(f64::NEG_INFINITY); 2],
         );
-        let (su, sd) = (io.su.as_ptr(), io.sd.as_ptr());
-        let (left, right) = (io.left.as_mut_ptr(), io.right.as_mut_ptr());
+        // Interior nodes j = 1 ..= n - 1 (m of them) send u' to j - 1 and d' to j + 1.
+        let (su, sd) = (ou[1..].as_ptr(), od[1..].as_ptr());
+        let (left, right) = (nu.as_mut_ptr(), nd[2..].as_mut_ptr());
         for_chunks(m, |o| {
             for h in 0..2 {
                 let i = o + 4 * h;
-                // SAFETY: for_chunks gives o + LANES <= m, so i + 4 <= m, inside all four
-                // slices (of length m, checked above), which do not overlap (two shared and two
-                // distinct exclusive borrows).
+                // SAFETY: for_chunks gives o + LANES <= m, so i + 4 <= m: su, sd read nodes
+                // 1 + i .. 5 + i <= n, left writes nodes i .. i + 4 <= n - 1 and right nodes
+                // 2 + i .. 6 + i <= n + 1 = len, all inside slices of length len (checked
+                // above); the old and the new lattice are distinct borrows, as are nu and nd.
                 unsafe {
                     let u = _mm256_loadu_pd(su.add(i));
                     let d = _mm256_loadu_pd(sd.add(i));
@@ -662,19 +691,23 @@ mod avx2 {
                 }
             }
         });
-        if TRACK {
-            store(&mut acc.min, mn);
-            store(&mut acc.max, mx);
+        let (_, to_right, x0) = super::send::<SHIFT>(e, shift, ou[0], od[0]);
+        let (to_left, _, xn) = super::send::<SHIFT>(e, shift, ou[n], od[n]);
+        nd[1] = to_right;
+        nu[n - 1] = to_left;
+        nd[0] = 2.0 * base - nu[0];
+        nu[n] = nd[n];
+        if !TRACK {
+            return (f64::INFINITY, f64::NEG_INFINITY);
         }
-    }
-
-    #[target_feature(enable = "avx2")]
-    fn store(dst: &mut [f64; LANES], v: [__m256d; 2]) {
-        // SAFETY: dst holds LANES = 8 f64: two unaligned stores of four.
-        unsafe {
-            _mm256_storeu_pd(dst.as_mut_ptr(), v[0]);
-            _mm256_storeu_pd(dst.as_mut_ptr().add(4), v[1]);
-        }
+        let (lo, hi) = (_mm256_min_pd(mn[0], mn[1]), _mm256_max_pd(mx[0], mx[1]));
+        let lo = _mm_min_pd(_mm256_castpd256_pd128(lo), _mm256_extractf128_pd::<1>(lo));
+        let hi = _mm_max_pd(_mm256_castpd256_pd128(hi), _mm256_extractf128_pd::<1>(hi));
+        let lo = _mm_cvtsd_f64(_mm_min_sd(lo, _mm_unpackhi_pd(lo, lo)));
+        let hi = _mm_cvtsd_f64(_mm_max_sd(hi, _mm_unpackhi_pd(hi, hi)));
+        let min = |x: f64, m: f64| if x < m { x } else { m };
+        let max = |x: f64, m: f64| if x > m { x } else { m };
+        (min(xn, min(x0, lo)), max(xn, max(x0, hi)))
     }
 }
 
@@ -686,4 +719,23 @@ pub(crate) fn node_of(lat: &Pair, value: f64) -> usize {
         .zip(&lat.d)
         .position(|(u, d)| u - d == value)
         .unwrap_or(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Order;
+
+    #[test]
+    fn after_follows_at() {
+        for start in 0..3 {
+            let order = Order::new(start, 9);
+            let mut step = order.at(0);
+            for k in 1..9 {
+                step = order.after(step.0, step.1);
+                assert_eq!(step, order.at(k), "start {start}, step {k}");
+            }
+            assert_eq!(step.1, order.last());
+            assert!([order.a, order.b].contains(&step.1) && step.1 != start);
+        }
+    }
 }

@@ -187,7 +187,9 @@ impl Grid {
     }
 
     fn grid_time(&self, step: u64) -> f64 {
-        step as f64 * self.dt
+        // Through i64, one instruction on x86-64 (u64 needs several); the same value for every
+        // step count below 2^63.
+        (step as i64) as f64 * self.dt
     }
 }
 
@@ -1051,13 +1053,15 @@ impl Rod {
         let r = t / self.grid.dt;
         let tol = SNAP + 8.0 * r.abs() * f64::EPSILON;
         // Truncation is the floor for the non-negative values that matter (and 0 below), and
-        // needs no call into the maths library on baseline x86-64.
-        let m = ((r + tol) as u64) as f64;
+        // needs no call into the maths library on baseline x86-64; through i64, one instruction
+        // each way (u64 needs several).
+        let mi = (r + tol).max(0.0) as i64;
+        let m = mi as f64;
         let theta = r - m;
         if theta.abs() <= tol || theta <= 0.0 {
-            (m as u64, 0.0)
+            (mi as u64, 0.0)
         } else {
-            (m as u64, theta.min(1.0))
+            (mi as u64, theta.min(1.0))
         }
     }
 
