@@ -279,25 +279,40 @@ def fmpy_overhead(dirs, steps=300, reps=101, numpy_steps=30, pairs=()):
     return {name: median(v) for name, v in samples.items()}, ratios
 
 
-def fmpy_simulate_overhead(dirs, stop_time=3.0, reps=5, pairs=()):
-    """CPU seconds per 1 ms step of fmpy.simulate_fmu (the usual call: input table of the ramp,
-    one output recorded) on unzipped FMUs, at N = 100 for the spine: medians over `reps`
-    repetitions, the FMUs taking turns in each, and for each `(a, b)` in `pairs` the median of
-    a's time over b's from the same repetition. Returns (medians, ratios)."""
+def fmpy_simulate_overhead(dirs, short=0.5, long=2.0, reps=5, pairs=()):
+    """fmpy.simulate_fmu (the usual call: input table of the ramp, one output recorded) on
+    unzipped FMUs, at N = 100 for the spine, each FMU taking its turn in every repetition with a
+    run of `short` and one of `long` simulated seconds in 1 ms steps. The cost per step is the
+    difference of the two runs over the steps between them, so that what simulate_fmu does once
+    per call (read and validate the model description, load the library, instantiate) cancels;
+    that per-call cost is reported apart. Returns a dict of medians over the repetitions:
+    `step` (CPU s per step), `call` (CPU s per call besides the steps), `whole` (CPU s per step
+    of the `long` run, calls included), and for each `(a, b)` in `pairs` the medians of the
+    ratios of a's figure over b's from the same repetition: `step_ratio`, `whole_ratio`."""
     from fmpy import simulate_fmu
-    signal = np.array([(0.0, 0.0), (RISE, PLATEAU), (stop_time, PLATEAU)],
-                      dtype=[("time", float), ("baseAcceleration", float)])
+
+    def run(d, stop_time):
+        signal = np.array([(0.0, 0.0), (RISE, PLATEAU), (stop_time, PLATEAU)],
+                          dtype=[("time", float), ("baseAcceleration", float)])
+        t0 = cpu()
+        simulate_fmu(d, stop_time=stop_time, output_interval=H, step_size=H, input=signal,
+                     output=["headAcceleration"])
+        return cpu() - t0
+
+    n_short, n_long = round(short / H), round(long / H)
     samples = {name: [] for name in dirs}
-    steps = round(stop_time / H)
     for _ in range(reps):
         for name, d in dirs.items():
-            t0 = cpu()
-            simulate_fmu(d, stop_time=stop_time, output_interval=H, step_size=H, input=signal,
-                         output=["headAcceleration"])
-            samples[name].append((cpu() - t0) / steps)
-    ratios = {f"{a} / {b}": median([x / y for x, y in zip(samples[a], samples[b])])
-              for a, b in pairs if a in samples and b in samples}
-    return {name: median(v) for name, v in samples.items()}, ratios
+            a, b = run(d, short), run(d, long)
+            step = (b - a) / (n_long - n_short)
+            samples[name].append(dict(step=step, call=a - n_short * step, whole=b / n_long))
+    out = {key: {name: median([x[key] for x in v]) for name, v in samples.items()}
+           for key in ("step", "call", "whole")}
+    for key in ("step", "whole"):
+        out[f"{key}_ratio"] = {
+            f"{a} / {b}": median([x[key] / y[key] for x, y in zip(samples[a], samples[b])])
+            for a, b in pairs if a in samples and b in samples}
+    return out
 
 
 def accuracy_numpy(times, exact, ns, reps=3, cap=120.0):

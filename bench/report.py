@@ -76,7 +76,12 @@ def headline(results):
             meas = (f"own step loop {r1:.3f} x (median of paired samples; medians "
                     f"{_fmt_s(fl[a])} vs {_fmt_s(fl[b])} per step)")
             if r2 is not None:
-                meas += f"; simulate_fmu {r2:.3f} x (paired likewise)"
+                meas += f"; simulate_fmu {r2:.3f} x per step (paired likewise)"
+            whole = results.get("fmpy_simulate_whole_ratio", {}).get(f"{a} / {b}")
+            if whole is not None:
+                long = results.get("fmpy_simulate_seconds", {}).get("long")
+                meas += (f"; a whole simulate_fmu call of {long:g} s: {whole:.3f} x (its "
+                         "per-call costs included; see below)")
             out.append((f"fmpy, FMI {v}: spine vs no-op FMU per 1 ms step <= 1.1",
                         meas, _met(r1 <= 1.1 and (r2 is None or r2 <= 1.1))))
     ours = core_step_seconds(results, 100)
@@ -310,10 +315,12 @@ def render(results, img_prefix=""):
              "input table of the ramp and one recorded output (fmpy sends input derivatives to "
              "both FMI 2.0 FMUs, which declare them alike).")
     L.append("")
-    L.append("| variant | own loop, per step | simulate_fmu, per step |")
-    L.append("| --- | ---: | ---: |")
+    call = results.get("fmpy_simulate_call", {})
+    L.append("| variant | own loop, per step | simulate_fmu, per step | simulate_fmu, per call |")
+    L.append("| --- | ---: | ---: | ---: |")
     for k, v in results["fmpy_loop"].items():
-        L.append(f"| {k} | {_fmt_s(v)} | {_fmt_s(results['fmpy_simulate'].get(k))} |")
+        L.append(f"| {k} | {_fmt_s(v)} | {_fmt_s(results['fmpy_simulate'].get(k))} | "
+                 f"{_fmt_s(call.get(k))} |")
     paired = results.get("fmpy_loop_ratio", {})
     if paired:
         L.append("")
@@ -322,11 +329,29 @@ def render(results, img_prefix=""):
                  "a shared machine): " + "; ".join(f"{k}: {v:.3f}" for k, v in paired.items())
                  + ".")
     paired_sim = results.get("fmpy_simulate_ratio", {})
-    if paired_sim:
+    secs = results.get("fmpy_simulate_seconds", {})
+    if paired_sim and secs:
         L.append("")
-        L.append("simulate_fmu, spine over no-op, likewise (each repetition simulates 1 s with "
-                 "every FMU in turn): " + "; ".join(f"{k}: {v:.3f}"
-                                                    for k, v in paired_sim.items()) + ".")
+        L.append(f"simulate_fmu, spine over no-op, likewise: each repetition runs every FMU in "
+                 f"turn for {secs['short']:g} s and for {secs['long']:g} s; the cost per step is "
+                 f"the difference over the {round((secs['long'] - secs['short']) * 1000)} steps "
+                 "between them, so that what simulate_fmu does once per call cancels: "
+                 + "; ".join(f"{k}: {v:.3f}" for k, v in paired_sim.items()) + ".")
+        whole = results.get("fmpy_simulate_whole_ratio", {})
+        if whole:
+            L.append("")
+            L.append(f"A whole call of {secs['long']:g} s, per-call costs included: "
+                     + "; ".join(f"{k}: {v:.3f}" for k, v in whole.items()) + ". The per-call "
+                     "cost is mostly fmpy reading and validating the model description (the "
+                     "schema check and one Python object per variable), which it does at every "
+                     "call")
+            nv = results.get("fmpy_variables", {})
+            if "spine FMI 2.0" in nv and "no-op FMI 2.0" in nv:
+                L[-1] += (f": the spine declares {nv['spine FMI 2.0']} variables in FMI 2.0 (the "
+                          "11 stress stations one by one) against the no-op FMU's "
+                          f"{nv['no-op FMI 2.0']}")
+            L[-1] += (". So the shorter the simulation, the more a whole call's ratio shows "
+                      "that rather than the step.")
     oh = host["overhead_ns_per_step"]
     fl = results["fmpy_loop"]
     if "no-op FMI 2.0" in oh and "no-op FMI 2.0" in fl:

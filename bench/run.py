@@ -172,10 +172,20 @@ def main(argv=None):
     pairs = [(f"spine FMI {v}", f"no-op FMI {v}") for v in ("2.0", "3.0")]
     results["fmpy_loop"], results["fmpy_loop_ratio"] = measure.fmpy_overhead(
         dirs, steps=300, reps=11 if quick else 101, numpy_steps=30, pairs=pairs)
-    results["fmpy_simulate"], results["fmpy_simulate_ratio"] = measure.fmpy_simulate_overhead(
+    sim = measure.fmpy_simulate_overhead(
         {k: dirs[k] for k in ("spine FMI 2.0", "no-op FMI 2.0", "spine FMI 3.0",
                               "no-op FMI 3.0")},
-        stop_time=0.3 if quick else 1.0, reps=3 if quick else 21, pairs=pairs)
+        short=0.1 if quick else 0.5, long=0.3 if quick else 2.0, reps=3 if quick else 21,
+        pairs=pairs)
+    results["fmpy_simulate"], results["fmpy_simulate_ratio"] = sim["step"], sim["step_ratio"]
+    results["fmpy_simulate_call"] = sim["call"]
+    results["fmpy_simulate_whole"] = sim["whole"]
+    results["fmpy_simulate_whole_ratio"] = sim["whole_ratio"]
+    results["fmpy_simulate_seconds"] = dict(short=0.1 if quick else 0.5,
+                                            long=0.3 if quick else 2.0)
+    from fmpy import read_model_description
+    results["fmpy_variables"] = {k: len(read_model_description(dirs[k]).modelVariables)
+                                 for k in ("spine FMI 2.0", "no-op FMI 2.0")}
     ns = [25, 50, 100] if quick else [25, 50, 100, 200, 400, 800, 1600, 3200]
     log("numpy: accuracy per cost")
     results["acc_numpy"] = measure.accuracy_numpy(times, exact, ns, reps=1 if quick else 3,
