@@ -341,10 +341,10 @@ def render(results, img_prefix=""):
         if whole:
             L.append("")
             L.append(f"A whole call of {secs['long']:g} s, per-call costs included: "
-                     + "; ".join(f"{k}: {v:.3f}" for k, v in whole.items()) + ". The per-call "
-                     "cost is mostly fmpy reading and validating the model description (the "
-                     "schema check and one Python object per variable), which it does at every "
-                     "call")
+                     + "; ".join(f"{k}: {v:.3f}" for k, v in whole.items()) + ". The spine's "
+                     "per-call cost exceeds the no-op FMU's mostly because fmpy reads and "
+                     "validates the model description (the schema check and one Python object "
+                     "per variable) at every call")
             nv = results.get("fmpy_variables", {})
             if "spine FMI 2.0" in nv and "no-op FMI 2.0" in nv:
                 L[-1] += (f": the spine declares {nv['spine FMI 2.0']} variables in FMI 2.0 (the "
