@@ -94,6 +94,18 @@ impl SpineModel {
         self.rod.as_ref().map_or(&ZERO, |r| r.outputs())
     }
 
+    /// The small-strain warning, once, when `strain` is above the limit.
+    fn strain_warning(&mut self, strain: f64) -> Option<String> {
+        if self.strain_warned || strain <= STRAIN_LIMIT {
+            return None;
+        }
+        self.strain_warned = true;
+        Some(format!(
+            "the elastic strain |sigma|/E reached {strain:.4}, above {STRAIN_LIMIT}: the response is \
+             outside the small-strain validity range of the model (logged once; the simulation goes on)"
+        ))
+    }
+
     /// Checks one parameter alone (the others at their start values), so that the message names
     /// this parameter and its range. Combinations are checked at the end of initialization.
     fn check_alone(edit: impl FnOnce(&mut RodParams)) -> Result<(), String> {
@@ -371,16 +383,15 @@ impl Model for SpineModel {
             ));
         }
         // Over the stresses computed so far: asking for all of them would undo their batching
-        // (`Rod::max_strain_so_far`), so the warning can come a few steps late.
+        // (`Rod::max_strain_so_far`), so the warning can come a few steps late, or at the end
+        // (`final_warning`).
         let strain = rod.max_strain_so_far();
-        if self.strain_warned || strain <= STRAIN_LIMIT {
-            return None;
-        }
-        self.strain_warned = true;
-        Some(format!(
-            "the elastic strain |sigma|/E reached {strain:.4}, above {STRAIN_LIMIT}: the response is \
-             outside the small-strain validity range of the model (logged once; the simulation goes on)"
-        ))
+        self.strain_warning(strain)
+    }
+
+    fn final_warning(&mut self) -> Option<String> {
+        let strain = self.rod.as_ref()?.max_strain();
+        self.strain_warning(strain)
     }
 
     fn encode_state(&self, out: &mut Vec<u8>) {

@@ -532,6 +532,60 @@ fn nan_input_is_refused_and_the_previous_one_kept() {
 }
 
 #[test]
+fn a_strain_reached_in_the_last_steps_is_warned_at_terminate() {
+    // The steps check the strain over the stresses computed so far, which can lag behind by a
+    // batch when nothing reads them; terminating checks it over all of them.
+    let input = |k: u32| 10.0 * G * (f64::from(k) * 1e-3 / 0.05).min(1.0);
+    let mut rod = Rod::new(RodParams::default()).unwrap();
+    let mut first = None;
+    for k in 0..300 {
+        rod.set_input(input(k), 0.0).unwrap();
+        rod.advance(1e-3).unwrap();
+        if rod.max_strain() > 0.1 {
+            first = Some(k + 1);
+            break;
+        }
+    }
+    let first = first.expect("10 g reaches the strain limit");
+    for v in [V::Two, V::Three] {
+        let run = |steps: u32| -> (usize, c_int) {
+            let mut s = Slave::new(v);
+            // Warnings reach the host only with debug logging on.
+            let on = unsafe {
+                match v {
+                    V::Two => f2::fmi2SetDebugLogging(s.c, 1, 0, null()),
+                    V::Three => f3::fmi3SetDebugLogging(s.c, 1, 0, null()),
+                }
+            };
+            assert_eq!(on, OK);
+            s.init();
+            s.exit_init();
+            let mut warned = 0;
+            for k in 0..steps {
+                s.set(BASE, input(k));
+                if s.step(1e-3) == WARNING {
+                    warned += 1;
+                }
+            }
+            // SAFETY: s.c is a live instance of this version, in step mode.
+            let end = unsafe {
+                match v {
+                    V::Two => f2::fmi2Terminate(s.c),
+                    V::Three => f3::fmi3Terminate(s.c),
+                }
+            };
+            (warned, end)
+        };
+        assert_eq!(run(first - 1), (0, OK), "{v:?}: below the limit");
+        let (warned, end) = run(first);
+        match warned {
+            0 => assert_eq!(end, WARNING, "{v:?}: warned at terminate"),
+            _ => assert_eq!((warned, end), (1, OK), "{v:?}: warned once, by a step"),
+        }
+    }
+}
+
+#[test]
 fn validity_warning_at_10_g_not_at_4_5_g() {
     for v in [V::Two, V::Three] {
         let run = |plateau: f64| -> (usize, Vec<String>) {

@@ -737,3 +737,37 @@ fn the_strain_check_lags_by_at_most_a_batch() {
     );
     assert_eq!(lagging.max_strain(), settled.max_strain());
 }
+
+#[test]
+fn a_viscosity_change_keeps_the_peaks_of_the_lattice_before_it() {
+    // Loading that rises at every step puts each step's compressive peak in its last lattice:
+    // that lattice's extremes count under the viscosity it was computed with (the same stress up
+    // to rounding), whether or not the stresses were read before the change.
+    let p = paper(Material::Maxwell, 100);
+    for viscosity in [2e4, 3.3e4, 7.7e4, 1.3e5, 2.9e5, 9.1e5] {
+        let (mut eager, mut late) = (Rod::new(p).unwrap(), Rod::new(p).unwrap());
+        for step in 0..60u32 {
+            if step == 40 {
+                let pk = eager.peaks();
+                assert_eq!(
+                    pk.compressive_stress_time,
+                    eager.grid_time(),
+                    "a peak in the last"
+                );
+                for rod in [&mut eager, &mut late] {
+                    rod.set_viscosity(viscosity).unwrap();
+                }
+                assert_eq!(eager.peaks(), late.peaks(), "{viscosity}");
+                assert_eq!(eager.max_strain().to_bits(), late.max_strain().to_bits());
+            }
+            for rod in [&mut eager, &mut late] {
+                rod.set_input(10.0 * G * f64::from(step) / 60.0, 0.0)
+                    .unwrap();
+                rod.advance(1e-3).unwrap();
+            }
+            let _ = eager.peaks();
+        }
+        assert_eq!(eager.peaks(), late.peaks(), "{viscosity}");
+        assert_eq!(eager.max_strain().to_bits(), late.max_strain().to_bits());
+    }
+}

@@ -246,8 +246,8 @@ struct Scalars {
     /// Largest head acceleration so far and when.
     peak_head: f64,
     peak_head_time: f64,
-    /// An upper bound of every `|u|`, `|d|` of both pairs, the velocity pair's pending internal
-    /// steps included (see `Rod::grow_bound`).
+    /// An upper bound of every `|u|`, `|d|` of both pairs and of the base velocity, the velocity
+    /// pair's pending internal steps included (see `Rod::grow_bound`).
     bound: f64,
     /// An upper bound of `|compression|`, likewise.
     bound_compression: f64,
@@ -638,19 +638,21 @@ impl Rod {
     /// Changes the viscosity (a tunable parameter) from the current time on.
     pub fn set_viscosity(&mut self, viscosity: f64) -> Result<(), ParamError> {
         params::check_positive("viscosity", "Pa s", viscosity)?;
-        // The pending steps run with the old coefficients.
+        // The pending steps run with the old coefficients, and the current lattice's extremes
+        // are those under them (as if the velocity pair had kept pace).
         let fixed = self.fixed();
-        self.vel.get_mut().catch_up(&fixed);
+        self.vel.get_mut().settle(&fixed);
         self.params.viscosity = viscosity;
         let old = self.grid.coeffs;
         self.grid = Grid::new(&self.params);
         if self.grid.coeffs != old {
             // The node variables depend on the coefficients; the physical state does not.
             let vel = self.vel.get_mut();
+            let base_v = vel.st.base_v.abs();
             let (acc, vel) = (&mut self.acc[self.cur], &mut vel.lats[vel.cur]);
             acc.convert(&old, &self.grid.coeffs);
             vel.convert(&old, &self.grid.coeffs);
-            self.st.bound = acc.max_abs().max(vel.max_abs());
+            self.st.bound = acc.max_abs().max(vel.max_abs()).max(base_v);
         }
         Ok(())
     }
@@ -856,7 +858,7 @@ impl Rod {
         vel.record(&tracking, vel.st.step, &fixed);
         vel.st.folded = true;
         let finite = ext.finite && vel.st.base_v.is_finite() && vel.st.compression.is_finite();
-        self.st.bound = ext.max_abs;
+        self.st.bound = ext.max_abs.max(vel.st.base_v.abs());
         self.st.bound_compression = vel.st.compression.abs();
         finite
     }
@@ -884,6 +886,19 @@ impl Rod {
             (vel.cur, vel.st) = (cur, st);
         }
         self.lazy = OnceCell::new();
+        // The failed step moved the corners' cached arrivals on to its grid time: back to the
+        // first arrival at or after the restored one, so that a retried step sees them all.
+        let (from, tau) = (
+            self.grid_time() - SNAP * self.grid.dt,
+            self.params.wave_travel_time(),
+        );
+        for k in self.kinks.list.iter_mut() {
+            (k.j, k.next) = first_arrival(k.t, from, tau);
+        }
+        self.kinks
+            .list
+            .make_contiguous()
+            .sort_by(|a, b| a.next.total_cmp(&b.next));
         let t = saved.st.time;
         StepError::NonFinite(format!(
             "the step from t = {t} s by {h} s would make the solution non-finite; \

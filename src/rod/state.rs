@@ -278,7 +278,7 @@ impl Rod {
 
         self.params = params;
         self.grid = grid;
-        let bound = acc.max_abs().max(lat.max_abs());
+        let bound = acc.max_abs().max(lat.max_abs()).max(vst.base_v.abs());
         self.acc[self.cur] = acc;
         self.st = Scalars { bound, ..st };
         let vel = self.vel.get_mut();

@@ -166,7 +166,7 @@ pub unsafe fn terminate<M: Model>(c: Component) -> c_int {
     const F: &str = "fmi2Terminate";
     with!(c, F, |inst: &mut Instance<M>| {
         inst.begin(F, Op::Terminate)?;
-        Ok(inst.terminate())
+        Ok(inst.terminate(F))
     })
 }
 

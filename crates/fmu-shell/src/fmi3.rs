@@ -177,7 +177,7 @@ pub unsafe fn terminate<M: Model>(c: InstanceHandle) -> c_int {
     const F: &str = "fmi3Terminate";
     with!(c, F, |inst: &mut Instance<M>| {
         inst.begin(F, Op::Terminate)?;
-        Ok(inst.terminate())
+        Ok(inst.terminate(F))
     })
 }
 

@@ -583,9 +583,15 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    pub fn terminate(&mut self) -> Status {
+    pub fn terminate(&mut self, f: &str) -> Status {
         self.state = State::Terminated;
-        Status::Ok
+        match self.model.final_warning() {
+            Some(w) => {
+                self.log(Status::Warning, "logStatusWarning", &format!("{f}: {w}"));
+                Status::Warning
+            }
+            None => Status::Ok,
+        }
     }
 
     pub fn reset(&mut self) -> Status {

@@ -184,6 +184,12 @@ pub trait Model: Sized + Send + 'static {
         None
     }
 
+    /// A warning to log once at the end of the simulation (`fmi2Terminate` / `fmi3Terminate`),
+    /// for a validity check that the steps make only on what they have computed so far.
+    fn final_warning(&mut self) -> Option<String> {
+        None
+    }
+
     /// Appends the complete state (parameters included) to `out`.
     fn encode_state(&self, out: &mut Vec<u8>);
     /// Replaces the state by one written by `encode_state`. On `Err` the model is unchanged.
