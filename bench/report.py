@@ -324,10 +324,12 @@ def render(results, img_prefix=""):
     paired = results.get("fmpy_loop_ratio", {})
     if paired:
         L.append("")
+        reps = results.get("fmpy_loop_reps")
         L.append("Own loop, spine over no-op, as the median of the ratios of paired samples (each "
                  "repetition runs 300 steps of every FMU in turn, so both see the same state of "
-                 "a shared machine): " + "; ".join(f"{k}: {v:.3f}" for k, v in paired.items())
-                 + ".")
+                 "a shared machine"
+                 + (f"; {reps} repetitions" if reps else "") + "): "
+                 + "; ".join(f"{k}: {v:.3f}" for k, v in paired.items()) + ".")
     paired_sim = results.get("fmpy_simulate_ratio", {})
     secs = results.get("fmpy_simulate_seconds", {})
     if paired_sim and secs:

@@ -171,7 +171,10 @@ def main(argv=None):
     log("fmpy: per-step cost of the spine, the no-op FMU and the PythonFMU peer")
     pairs = [(f"spine FMI {v}", f"no-op FMI {v}") for v in ("2.0", "3.0")]
     results["fmpy_loop"], results["fmpy_loop_ratio"] = measure.fmpy_overhead(
-        dirs, steps=300, reps=11 if quick else 101, numpy_steps=30, pairs=pairs)
+        dirs, steps=300, reps=11 if quick else 1001, numpy_steps=30, pairs=pairs)
+    # A thousand repetitions (about 10 s): with a hundred, the paired ratio still moved by
+    # +-0.015 between runs; now by about +-0.01.
+    results["fmpy_loop_reps"] = 11 if quick else 1001
     sim = measure.fmpy_simulate_overhead(
         {k: dirs[k] for k in ("spine FMI 2.0", "no-op FMI 2.0", "spine FMI 3.0",
                               "no-op FMI 3.0")},
