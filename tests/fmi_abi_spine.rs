@@ -531,6 +531,27 @@ fn nan_input_is_refused_and_the_previous_one_kept() {
     }
 }
 
+/// Turns debug logging on: warnings reach the host only then.
+fn logging_on(s: &Slave, v: V) {
+    // SAFETY: s.c is a live instance of version v; no categories are passed.
+    let on = unsafe {
+        match v {
+            V::Two => f2::fmi2SetDebugLogging(s.c, 1, 0, null()),
+            V::Three => f3::fmi3SetDebugLogging(s.c, 1, 0, null()),
+        }
+    };
+    assert_eq!(on, OK);
+}
+
+/// An instance in step mode with debug logging on.
+fn logging_slave(v: V) -> Slave {
+    let mut s = Slave::new(v);
+    logging_on(&s, v);
+    s.init();
+    s.exit_init();
+    s
+}
+
 #[test]
 fn a_strain_reached_in_the_last_steps_is_warned_at_terminate() {
     // The steps check the strain over the stresses computed so far, which can lag behind by a
@@ -549,17 +570,7 @@ fn a_strain_reached_in_the_last_steps_is_warned_at_terminate() {
     let first = first.expect("10 g reaches the strain limit");
     for v in [V::Two, V::Three] {
         let run = |steps: u32| -> (usize, c_int) {
-            let mut s = Slave::new(v);
-            // Warnings reach the host only with debug logging on.
-            let on = unsafe {
-                match v {
-                    V::Two => f2::fmi2SetDebugLogging(s.c, 1, 0, null()),
-                    V::Three => f3::fmi3SetDebugLogging(s.c, 1, 0, null()),
-                }
-            };
-            assert_eq!(on, OK);
-            s.init();
-            s.exit_init();
+            let mut s = logging_slave(v);
             let mut warned = 0;
             for k in 0..steps {
                 s.set(BASE, input(k));
@@ -589,17 +600,7 @@ fn a_strain_reached_in_the_last_steps_is_warned_at_terminate() {
 fn validity_warning_at_10_g_not_at_4_5_g() {
     for v in [V::Two, V::Three] {
         let run = |plateau: f64| -> (usize, Vec<String>) {
-            let mut s = Slave::new(v);
-            // Warnings reach the host only with debug logging on.
-            let on = unsafe {
-                match v {
-                    V::Two => f2::fmi2SetDebugLogging(s.c, 1, 0, null()),
-                    V::Three => f3::fmi3SetDebugLogging(s.c, 1, 0, null()),
-                }
-            };
-            assert_eq!(on, OK);
-            s.init();
-            s.exit_init();
+            let mut s = logging_slave(v);
             let mut warnings = 0;
             for k in 0..300 {
                 s.set(BASE, plateau * G * (f64::from(k) * 1e-3 / 0.05).min(1.0));
@@ -895,13 +896,7 @@ fn unresolved_relaxation_is_warned_at_initialization() {
     for v in [V::Two, V::Three] {
         let mut s = Slave::new(v);
         // viscosity 1e4 Pa s: relaxation time 8.4 ms; 5 cells: internal step 6 ms.
-        let on = unsafe {
-            match v {
-                V::Two => f2::fmi2SetDebugLogging(s.c, 1, 0, null()),
-                V::Three => f3::fmi3SetDebugLogging(s.c, 1, 0, null()),
-            }
-        };
-        assert_eq!(on, OK);
+        logging_on(&s, v);
         assert_eq!(s.set(VISCOSITY, 1e4), OK);
         assert_eq!(s.set_int(CELLS, 5), OK);
         s.init();
