@@ -170,9 +170,6 @@ impl Pair {
 /// What [`finish`] finds in the final lattices of a communication step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Extremes {
-    /// Extremes of the velocity pair's `u - d` (the stress over `beta`).
-    pub min: f64,
-    pub max: f64,
     /// Whether every value is finite.
     pub finite: bool,
     /// The largest `|u|`, `|d|` of both pairs (meaningful when finite).
@@ -413,8 +410,7 @@ fn velocity_impl<const V: u8>(
 }
 
 /// Checks the final lattices of a communication step (acceleration pair `acc`, velocity pair
-/// `vel`) for non-finite values, and gives the extremes of the velocity pair's `u - d` and the
-/// largest magnitude. `x - x` is 0 for every finite `x` and NaN otherwise, and so is the
+/// `vel`) for non-finite values, and gives their largest magnitude. `x - x` is 0 for every finite `x` and NaN otherwise, and so is the
 /// difference of two values unless one is not finite (or it overflows, which would make the
 /// stress infinite). Only for steps whose bound is near overflow: one scalar pass.
 #[allow(clippy::eq_op)]
@@ -427,10 +423,7 @@ pub(crate) fn finish(acc: &Pair, vel: &Pair) -> Extremes {
             max_abs = max_abs.max(u.abs()).max(d.abs());
         }
     }
-    let (min, max) = vel.extremes();
     Extremes {
-        min,
-        max,
         finite: bad == 0.0,
         max_abs,
     }

@@ -300,6 +300,16 @@ impl VelScalars {
         folded: true,
     };
 
+    /// The stress peak's tracking from here on.
+    fn tracking(&self, beta: f64) -> kernel::Tracking {
+        kernel::Tracking {
+            beta,
+            peak: self.peak,
+            max_abs: self.max_abs_stress,
+            found: None,
+        }
+    }
+
     /// Adds `dv` to the base velocity (Knuth's two-sum, then renormalised).
     fn accumulate_base_velocity(&mut self, dv: f64) {
         let (hi, lo) = (self.base_v, self.base_v_lo);
@@ -392,12 +402,7 @@ impl Velocity {
         let order = kernel::Order::new(self.cur, run.steps);
         let st = &mut self.st;
         let s0 = st.step;
-        let mut tracking = kernel::Tracking {
-            beta: grid.coeffs.beta,
-            peak: st.peak,
-            max_abs: st.max_abs_stress,
-            found: None,
-        };
+        let mut tracking = st.tracking(grid.coeffs.beta);
         let mut hooks = VelHooks {
             seg: run.seg,
             grid,
@@ -433,12 +438,7 @@ impl Velocity {
     fn settle(&mut self, rod: &Fixed) {
         self.catch_up(rod);
         if !self.st.folded {
-            let mut tracking = kernel::Tracking {
-                beta: rod.grid.coeffs.beta,
-                peak: self.st.peak,
-                max_abs: self.st.max_abs_stress,
-                found: None,
-            };
+            let mut tracking = self.st.tracking(rod.grid.coeffs.beta);
             let lat = &self.lats[self.cur];
             tracking.fold(lat.extremes(), lat, 0);
             self.record(&tracking, self.st.step, rod);
@@ -846,17 +846,8 @@ impl Rod {
             steps: last - vel.st.step,
         };
         vel.steps(run, &fixed);
-        let lat = &vel.lats[vel.cur];
-        let ext = kernel::finish(&self.acc[self.cur], lat);
-        let mut tracking = kernel::Tracking {
-            beta: fixed.grid.coeffs.beta,
-            peak: vel.st.peak,
-            max_abs: vel.st.max_abs_stress,
-            found: None,
-        };
-        tracking.fold((ext.min, ext.max), lat, 0);
-        vel.record(&tracking, vel.st.step, &fixed);
-        vel.st.folded = true;
+        let ext = kernel::finish(&self.acc[self.cur], &vel.lats[vel.cur]);
+        vel.settle(&fixed);
         let finite = ext.finite && vel.st.base_v.is_finite() && vel.st.compression.is_finite();
         self.st.bound = ext.max_abs.max(vel.st.base_v.abs());
         self.st.bound_compression = vel.st.compression.abs();
