@@ -30,11 +30,9 @@ pub const RESOLUTION_FRACTION: f64 = 0.1;
 /// any work (Discard); the host takes it in several calls.
 pub const STEP_BUDGET_CELL_UPDATES: f64 = 1e8;
 
-/// Version of the byte layout of [`SpineModel::encode_state`] (4: the standard linear solid, its
-/// modulus and memory fields, the head mass, the preload, the validity limits, and the materials
-/// numbered as in the enumeration; 5: the rate-dependent viscosity's parameters and its largest
-/// rate).
-const STATE_VERSION: u8 = 5;
+/// Version of the byte layout of [`SpineModel::encode_state`]: states of another version are
+/// refused (6: the lumbar load's peak is the rod's, no longer a field of its own).
+const STATE_VERSION: u8 = 6;
 
 /// Checks a cross-section area alone.
 fn check_area(area: f64) -> Result<(), String> {
@@ -86,9 +84,6 @@ pub struct SpineModel {
     /// `strainLimit` and `lumbarLoadLimit`.
     strain_limit: f64,
     lumbar_limit: f64,
-    /// The largest lumbar load at the communication points so far (the grid times' is the
-    /// rod's hip-stress peak).
-    peak_lumbar: f64,
     /// `validityExceeded` and `lumbarLoadExceeded` once they have been seen true (they stay
     /// true until a reset); updated when read, from the caught-up rod.
     latched: Cell<(bool, bool)>,
@@ -140,14 +135,13 @@ impl SpineModel {
         self.params.carried_mass() * GRAVITY
     }
 
-    /// The largest lumbar load so far: at the grid times (from the hip stress's peak) and at
-    /// the communication points.
+    /// The largest lumbar load so far, at the grid times and the communication points: from
+    /// the rod's hip-stress peak over both.
     fn peak_lumbar_load(&self) -> f64 {
         let Some(rod) = &self.rod else {
             return self.rest_load();
         };
-        let grid = self.hip_force(rod.peaks().hip_stress) + self.rest_load();
-        grid.max(self.peak_lumbar)
+        self.hip_force(rod.peaks().hip_stress) + self.rest_load()
     }
 
     /// Whether the internal step resolves the dashpot's relaxation.
@@ -259,7 +253,6 @@ impl Model for SpineModel {
             material_code: start::MATERIAL_CODE,
             strain_limit: start::STRAIN_LIMIT,
             lumbar_limit: start::LUMBAR_LOAD_LIMIT,
-            peak_lumbar: 0.0,
             latched: Cell::new((false, false)),
             start_time: 0.0,
         }
@@ -519,7 +512,6 @@ impl Model for SpineModel {
         self.dri = Dri::REST;
         self.strain_warned = false;
         self.resolution_warned = false;
-        self.peak_lumbar = self.rest_load();
         self.latched.set((false, false));
         Ok(())
     }
@@ -544,8 +536,6 @@ impl Model for SpineModel {
             StepError::InvalidStep(m) => StepFailure::Error(m),
         })?;
         self.dri.advance(a0, a1, h);
-        let lumbar = self.hip_force(self.outputs().stress[0]) + self.rest_load();
-        self.peak_lumbar = self.peak_lumbar.max(lumbar);
         Ok(())
     }
 
@@ -646,7 +636,7 @@ impl Model for SpineModel {
         out.extend_from_slice(&self.input_derivative.to_le_bytes());
         out.push(u8::from(self.strain_warned));
         out.extend_from_slice(&self.material_code.to_le_bytes());
-        for x in [self.strain_limit, self.lumbar_limit, self.peak_lumbar] {
+        for x in [self.strain_limit, self.lumbar_limit] {
             out.extend_from_slice(&x.to_le_bytes());
         }
         let (valid, lumbar) = self.latched.get();
@@ -728,7 +718,6 @@ impl Model for SpineModel {
         code.copy_from_slice(take(8)?);
         let material_code = i64::from_le_bytes(code);
         let (strain_limit, lumbar_limit) = (f64_at(take(8)?), f64_at(take(8)?));
-        let peak_lumbar = f64_at(take(8)?);
         let flags = take(2)?;
         let latched = (flags[0] != 0, flags[1] != 0);
         let has_rod = take(1)?[0];
@@ -758,9 +747,6 @@ impl Model for SpineModel {
         }
         positive("spine state: strainLimit", "", strain_limit)?;
         positive("spine state: lumbarLoadLimit", " N", lumbar_limit)?;
-        if !peak_lumbar.is_finite() {
-            return Err("spine state has a non-finite peak lumbar load".into());
-        }
         let mut effective = params;
         if let Some(m) = Material::from_number(material_code) {
             effective.material = m;
@@ -801,7 +787,6 @@ impl Model for SpineModel {
         self.strain_warned = warned;
         self.material_code = material_code;
         (self.strain_limit, self.lumbar_limit) = (strain_limit, lumbar_limit);
-        self.peak_lumbar = peak_lumbar;
         self.latched.set(latched);
         Ok(())
     }

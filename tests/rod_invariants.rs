@@ -630,6 +630,7 @@ fn readout(rod: &Rod) -> Vec<u64> {
         p.compressive_stress,
         p.compressive_stress_position,
         p.compressive_stress_time,
+        p.hip_stress,
         rod.max_strain(),
         rod.base_velocity(),
     ]);
@@ -663,6 +664,9 @@ fn the_stresses_are_the_same_bits_whether_read_at_every_step_or_late() {
             rod.advance(h).unwrap();
         }
         assert_eq!(eager.head_acceleration(), late.head_acceleration());
+        // The hip's peak counts every communication point (the lumbar load's peak).
+        let hip = eager.outputs().stress[0];
+        assert!(eager.peaks().hip_stress <= hip, "step {step}");
         let seen = readout(&eager);
         if step % 97 == 0 || step == 899 {
             assert_eq!(readout(&late), seen, "step {step}");

@@ -394,6 +394,51 @@ impl VelScalars {
 struct Run {
     seg: Segment,
     steps: u64,
+    /// The communication point at the end of the run (see [`Point`]).
+    point: Point,
+}
+
+/// A communication point between grid times: its fraction `theta` of the grid interval and the
+/// velocity pair's provisional shift over it. The lumbar load's peak counts the hip stress
+/// there (the outputs' interpolation) as well as at the grid times, computed when the velocity
+/// pair reaches that grid time rather than at every step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Point {
+    theta: f64,
+    shift: f64,
+}
+
+impl Point {
+    /// A grid time.
+    const GRID: Point = Point {
+        theta: 0.0,
+        shift: 0.0,
+    };
+}
+
+/// The hip stress at communication point `pt` after the velocity lattice `lat` of a linear law:
+/// the outputs' interpolation between `lat` and the provisional next lattice.
+fn hip_stress_at(c: &Coeffs, lat: &Pair, pt: Point) -> f64 {
+    at_point(c.q(lat.u[0], lat.d[0]), pt, || {
+        provisional_hip_stress(c, lat, pt.shift)
+    })
+}
+
+/// A value at communication point `pt` from its value `now` at the grid time and its
+/// provisional `next` one grid step later: the outputs' interpolation.
+#[inline]
+fn at_point(now: f64, pt: Point, next: impl FnOnce() -> f64) -> f64 {
+    if pt.theta == 0.0 {
+        now
+    } else {
+        (1.0 - pt.theta) * now + pt.theta * next()
+    }
+}
+
+/// The hip stress one grid step after `lat` (a linear law), with the provisional shift: the
+/// incoming `u'[0]` (before the shift) against the base's `p = shift`.
+fn provisional_hip_stress(c: &Coeffs, lat: &Pair, shift: f64) -> f64 {
+    2.0 * c.beta * (c.next_u(lat, 0) - shift)
 }
 
 /// The velocity pair: the stresses, the head velocity and the compression. No host needs them
@@ -452,11 +497,14 @@ impl Velocity {
         self.pending >= CATCH_UP || self.runs.len() == RUNS
     }
 
-    /// Takes the pending internal steps.
+    /// Takes the pending internal steps, and the hip stress at each run's communication point.
     fn catch_up(&mut self, rod: &Fixed) {
         for i in 0..self.runs.len() {
             let run = self.runs[i];
-            self.steps(run, rod);
+            if run.steps > 0 {
+                self.steps(run, rod);
+            }
+            self.fold_point(rod, run.point);
         }
         self.runs.clear();
         self.pending = 0;
@@ -505,6 +553,15 @@ impl Velocity {
             st.peak_strain_position = node_position(&rod.grid, &rod.params, node);
             st.peak_strain_time = rod.grid.grid_time(s0 + k);
             st.peak_strain_node = node as u64;
+        }
+    }
+
+    /// Folds the hip stress at communication point `pt`, after the current lattice (of a linear
+    /// law), into its peak.
+    fn fold_point(&mut self, rod: &Fixed, pt: Point) {
+        let s = hip_stress_at(&rod.grid.coeffs, &self.lats[self.cur], pt);
+        if s < self.st.peak_hip {
+            self.st.peak_hip = s;
         }
     }
 
@@ -912,17 +969,36 @@ impl Rod {
         if !(self.head.0.is_finite() && self.head.1.is_finite()) {
             return Err(self.roll_back(saved, h));
         }
-        if deferred {
-            let run = Run {
-                seg: saved.st.seg,
-                steps,
-            };
-            if self.vel.get_mut().push(run) {
-                let fixed = self.fixed();
-                self.vel.get_mut().catch_up(&fixed);
-            }
-        }
+        self.queue_point(saved.st.seg, if deferred { steps } else { 0 });
         Ok(())
+    }
+
+    /// Queues the velocity pair's `steps` deferred internal steps of the step just taken and its
+    /// communication point, or folds the point's hip stress now when nothing is pending.
+    fn queue_point(&mut self, seg: Segment, steps: u64) {
+        let point = Point {
+            theta: self.theta,
+            shift: self.grid.shift(self.prov_dv),
+        };
+        if steps > 0 || !self.vel.get_mut().runs.is_empty() {
+            let fixed = self.fixed();
+            let vel = self.vel.get_mut();
+            if vel.push(Run { seg, steps, point }) {
+                vel.catch_up(&fixed);
+            }
+            return;
+        }
+        let s = {
+            let vel = self.vel.borrow();
+            let lat = &vel.lats[vel.cur];
+            at_point(self.stress_at(lat, 0), point, || {
+                self.provisional_stress(lat, 0, point.shift)
+            })
+        };
+        let st = &mut self.vel.get_mut().st;
+        if s < st.peak_hip {
+            st.peak_hip = s;
+        }
     }
 
     /// Raises the bound of `|u|`, `|d|`, `|w|` (and of the compression) over the internal steps
@@ -1044,6 +1120,7 @@ impl Rod {
             let run = Run {
                 seg,
                 steps: last - vel.st.step,
+                point: Point::GRID,
             };
             vel.steps(run, &fixed);
         }
@@ -1405,8 +1482,7 @@ impl Rod {
             return x.half_z * diff - x.k * r;
         }
         if i == 0 {
-            // The incoming u'[0] (before the shift) against the base's p = dv.
-            2.0 * c.beta * (c.next_u(lat, 0) - dv)
+            provisional_hip_stress(c, lat, dv)
         } else if i == n {
             self.next_head(lat, dv).1
         } else {
