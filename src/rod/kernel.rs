@@ -125,17 +125,14 @@ impl Pair {
         }
     }
 
-    /// Extremes of `u - d` (of `q / beta`) over the nodes.
-    pub fn extremes(&self) -> (f64, f64) {
-        let mut acc = (f64::INFINITY, f64::NEG_INFINITY);
+    /// The smallest `u - d` (of `q / beta`) over the nodes.
+    pub fn min_difference(&self) -> f64 {
+        let mut min = f64::INFINITY;
         for (u, d) in self.u.iter().zip(&self.d) {
             let x = u - d;
-            acc = (
-                if x < acc.0 { x } else { acc.0 },
-                if x > acc.1 { x } else { acc.1 },
-            );
+            min = if x < min { x } else { min };
         }
-        acc
+        min
     }
 }
 
@@ -270,8 +267,6 @@ pub(crate) struct Tracking {
     pub beta: f64,
     /// The most compressive stress so far.
     pub peak: f64,
-    /// Largest `|stress|` so far.
-    pub max_abs: f64,
     /// The last new peak among these lattices: its node and the number of internal steps from
     /// the first of them to the one it is in.
     pub found: Option<(usize, u64)>,
@@ -287,18 +282,14 @@ pub(crate) struct Tracking {
 }
 
 impl Tracking {
-    /// Folds the extremes of `u - d` of the velocity pair `lat`, `k` internal steps after the
-    /// first.
+    /// Folds the smallest `u - d` of the velocity pair `lat`, `min`, `k` internal steps after
+    /// the first.
     #[inline(always)]
-    pub fn fold(&mut self, (min, max): (f64, f64), lat: &Pair, k: u64) {
-        let (lo, hi) = (self.beta * min, self.beta * max);
+    pub fn fold(&mut self, min: f64, lat: &Pair, k: u64) {
+        let lo = self.beta * min;
         if lo < self.peak {
             self.peak = lo;
             self.found = Some((node_of(lat, min), k));
-        }
-        let abs = hi.max(-lo);
-        if abs > self.max_abs {
-            self.max_abs = abs;
         }
     }
 
@@ -312,17 +303,17 @@ impl Tracking {
     }
 
     /// Folds the total strains of the velocity pair `lat`, `k` internal steps after the first
-    /// (`min` the smallest `u - d` of it). The Maxwell rod's sweep gives its strains itself
-    /// ([`Tracking::take_strain`]), while it renews their field.
+    /// (`min` the smallest `u - d` of it), computed here. The sweeps give their lattices'
+    /// strains themselves ([`Tracking::take_strain`]), in the pass that reads the fields.
     #[inline(always)]
-    pub fn fold_strain<const V: u8>(&mut self, law: &Strain, lat: &Pair, min: f64, k: u64) {
+    pub fn fold_strain(&mut self, law: &Strain, lat: &Pair, min: f64, k: u64) {
         let lo = match *law {
             // ce > 0: the smallest strain is at the smallest u - d.
             Strain::Elastic { ce } => ce * min,
             Strain::Viscous { ce, .. } => {
                 strains(lat.u.len(), |i| lat.f[i] + ce * (lat.u[i] - lat.d[i]))
             }
-            Strain::Memory { a1, a2 } => memory_strain::<V>(a1, a2, lat),
+            Strain::Memory { a1, a2 } => memory_strain(a1, a2, lat),
         };
         self.take_strain(law, lat, lo, min, k);
     }
@@ -354,15 +345,9 @@ fn strains(count: usize, eps: impl Fn(usize) -> f64) -> f64 {
 }
 
 /// The standard linear solid's smallest strain in `lat`: `eps = a1 x - a2 w`.
-#[inline(always)]
-fn memory_strain<const V: u8>(a1: f64, a2: f64, lat: &Pair) -> f64 {
+fn memory_strain(a1: f64, a2: f64, lat: &Pair) -> f64 {
     let count = lat.u.len();
     assert!(lat.d.len() == count && lat.w.len() == count);
-    #[cfg(target_arch = "x86_64")]
-    if V == AVX2 && count >= LANES {
-        // SAFETY: as in `viscous_strain`.
-        return unsafe { avx2::memory_strain(a1, a2, lat) };
-    }
     let (u, d, w) = (&lat.u[..count], &lat.d[..count], &lat.w[..count]);
     strains(count, |i| a1 * (u[i] - d[i]) - a2 * w[i])
 }
@@ -535,7 +520,7 @@ fn velocity_impl<const V: u8>(
         let before = -head.p(old.u[n], old.d[n]);
         // The first lattice may have been folded already (when the peaks were read); folding it
         // again changes nothing (the comparisons are strict).
-        let (lo, hi, strain) = match c.strain {
+        let (lo, strain) = match c.strain {
             Strain::Viscous { ce, cf } => {
                 let visc = Visc {
                     of: &old.f,
@@ -554,11 +539,11 @@ fn velocity_impl<const V: u8>(
             ),
         };
         close_head(c, None, head, old, new, shift);
-        tracking.fold((lo, hi), old, k);
+        tracking.fold(lo, old, k);
         tracking.fold_hip(old);
         match c.strain {
             Strain::Viscous { .. } => tracking.take_strain(&c.strain, old, strain, lo, k),
-            _ => tracking.fold_strain::<V>(&c.strain, old, lo, k),
+            _ => tracking.fold_strain(&c.strain, old, lo, k),
         }
         hooks.velocity(dv, before, -head.p(new.u[n], new.d[n]));
         (from, to) = order.after(from, to);
@@ -579,7 +564,7 @@ fn accelerate_memory<const V: u8>(
     let (mut from, mut to) = (order.start, order.a);
     for k in 0..order.steps {
         let (old, new) = two(pairs, from, to);
-        memory_sweep::<false, false, V>(c.e, m, old, new, hooks.base_a(k), 0.0);
+        memory_sweep::<false, false, V>(c.e, m, c.strain, old, new, (hooks.base_a(k), 0.0));
         close_head(c, Some(m), head, old, new, 0.0);
         hooks.head(k, head.p(new.u[n], new.d[n]));
         (from, to) = order.after(from, to);
@@ -603,11 +588,11 @@ fn velocity_memory<const V: u8>(
         let (old, new) = two(pairs, from, to);
         let (dv, shift) = hooks.dv(k);
         let before = -head.p(old.u[n], old.d[n]);
-        let ext = memory_sweep::<true, true, V>(c.e, m, old, new, 0.0, shift);
+        let (lo, strain) = memory_sweep::<true, true, V>(c.e, m, c.strain, old, new, (0.0, shift));
         close_head(c, Some(m), head, old, new, shift);
-        tracking.fold(ext, old, k);
+        tracking.fold(lo, old, k);
         tracking.fold_hip(old);
-        tracking.fold_strain::<V>(&c.strain, old, ext.0, k);
+        tracking.take_strain(&c.strain, old, strain, lo, k);
         hooks.velocity(dv, before, -head.p(new.u[n], new.d[n]));
         (from, to) = order.after(from, to);
     }
@@ -661,21 +646,35 @@ fn memory_ends_close<const SHIFT: bool>(m: &Memory, new: &mut Pair, base: f64, s
     nw[n] = sls::renewed(m, nw[n], nu[n] - nd[n]);
 }
 
-/// Folds `u - d` of every node into the per-lane extremes, in chunks of `LANES` (the last one
-/// overlapping: the folds are idempotent).
+/// Folds `x = u - d` and the strain `a1 x - a2 w` of every node into the per-lane minima, in
+/// chunks of `LANES` (the last one overlapping: the folds are idempotent), as the vector pass 1
+/// does.
 #[inline(always)]
-fn differences(u: &[f64], d: &[f64], acc: &mut Acc) {
-    let count = u.len().min(d.len());
+fn memory_track(
+    (u, d, w): (&[f64], &[f64], &[f64]),
+    (a1, a2): (f64, f64),
+    (acc, strain): (&mut Acc, &mut Acc),
+) {
+    let count = u.len().min(d.len()).min(w.len());
+    let mut node = |i: usize, lane: usize| {
+        let x = u[i] - d[i];
+        acc.fold(lane, x);
+        strain.fold(lane, a1 * x - a2 * w[i]);
+    };
     if count < LANES {
-        (0..count).for_each(|i| acc.fold(i, u[i] - d[i]));
+        (0..count).for_each(|i| node(i, i));
         return;
     }
-    for_chunks(count, |o| {
-        let (cu, cd) = (&u[o..o + LANES], &d[o..o + LANES]);
-        for l in 0..LANES {
-            acc.fold(l, cu[l] - cd[l]);
-        }
-    });
+    for_chunks(count, |o| (0..LANES).for_each(|l| node(o + l, l)));
+}
+
+/// The coefficients `(a1, a2)` of a memory law's strain `a1 x - a2 w`.
+#[inline(always)]
+fn memory_strain_coeffs(law: Strain) -> (f64, f64) {
+    match law {
+        Strain::Memory { a1, a2 } => (a1, a2),
+        _ => (0.0, 0.0),
+    }
 }
 
 /// One internal step of a pair with a memory field (the standard linear solid, see
@@ -683,24 +682,25 @@ fn differences(u: &[f64], d: &[f64], acc: &mut Acc) {
 /// and `D` right and keeps `r mu`; then each arrival takes its share `g r mu` of the node's
 /// memory, the boundaries are closed, and the memory is renewed. Portable code that the compiler
 /// vectorizes where it is inlined (the AVX2 entry points included): the same operations per
-/// element in the same order on every variant. With `TRACK`, returns the extremes of the old
-/// `u - d`.
+/// element in the same order on every variant. With `TRACK`, returns the smallest `u - d` and
+/// the smallest strain (`law`) of the old lattice.
 #[inline(always)]
 fn memory_sweep<const SHIFT: bool, const TRACK: bool, const V: u8>(
     e: f64,
     m: &Memory,
+    law: Strain,
     old: &Pair,
     new: &mut Pair,
-    base: f64,
-    shift: f64,
+    (base, shift): (f64, f64),
 ) -> (f64, f64) {
+    let a = memory_strain_coeffs(law);
     #[cfg(target_arch = "x86_64")]
     if V == AVX2 && old.u.len() >= LANES + 2 {
         // SAFETY: V is AVX2 only inside the `avx2` module's entry points, which run on CPUs
         // that were checked to have AVX2.
-        return unsafe { avx2::memory_sweep::<SHIFT, TRACK>(e, m, old, new, base, shift) };
+        return unsafe { avx2::memory_sweep::<SHIFT, TRACK>(e, m, a, old, new, (base, shift)) };
     }
-    portable_memory_sweep::<SHIFT, TRACK>(e, m, old, new, base, shift)
+    portable_memory_sweep::<SHIFT, TRACK>(e, m, a, old, new, (base, shift))
 }
 
 /// [`memory_sweep`] in portable code: the reference for the operations and their order.
@@ -708,17 +708,17 @@ fn memory_sweep<const SHIFT: bool, const TRACK: bool, const V: u8>(
 fn portable_memory_sweep<const SHIFT: bool, const TRACK: bool>(
     e: f64,
     m: &Memory,
+    (a1, a2): (f64, f64),
     old: &Pair,
     new: &mut Pair,
-    base: f64,
-    shift: f64,
+    (base, shift): (f64, f64),
 ) -> (f64, f64) {
     let len = old.u.len();
     assert!(len >= 2 && old.d.len() == len && old.w.len() == len);
     assert!(new.u.len() == len && new.d.len() == len && new.w.len() == len);
     let n = len - 1;
     let (ou, od, ow) = (&old.u[..], &old.d[..], &old.w[..]);
-    let mut acc = Acc::EMPTY;
+    let (mut acc, mut strain) = (Acc::EMPTY, Acc::EMPTY);
     // Pass 1, interior nodes j = 1 ..= n - 1: U to j - 1, D to j + 1, r mu kept at j.
     {
         let (nu, nd, nw) = (&mut new.u[..], &mut new.d[..], &mut new.w[..]);
@@ -733,13 +733,15 @@ fn portable_memory_sweep<const SHIFT: bool, const TRACK: bool>(
             *k = sls::kept(m, x, w);
         }
         if TRACK {
-            differences(su, sd, &mut acc);
+            memory_track((su, sd, sw), (a1, a2), (&mut acc, &mut strain));
         }
     }
     let (x0, xn) = memory_ends_send(e, m, old, new);
     if TRACK {
         acc.fold(0, x0);
         acc.fold(0, xn);
+        strain.fold(0, a1 * x0 - a2 * ow[0]);
+        strain.fold(0, a1 * xn - a2 * ow[n]);
     }
     {
         let (nu, nd, nw) = (&mut new.u[1..n], &mut new.d[1..n], &mut new.w[1..n]);
@@ -749,9 +751,9 @@ fn portable_memory_sweep<const SHIFT: bool, const TRACK: bool>(
     }
     memory_ends_close::<SHIFT>(m, new, base, shift);
     if TRACK {
-        acc.reduce()
+        (acc.reduce().0, strain.reduce().0)
     } else {
-        (f64::INFINITY, f64::NEG_INFINITY)
+        (f64::INFINITY, f64::INFINITY)
     }
 }
 
@@ -798,7 +800,7 @@ fn for_chunks(len: usize, mut chunk: impl FnMut(usize)) {
 const LANES: usize = 8;
 
 /// The compiled variants, as the const parameter of the generic loops.
-pub(crate) const PORTABLE: u8 = 0;
+const PORTABLE: u8 = 0;
 const AVX2: u8 = 1;
 
 /// Per-lane running minimum and maximum, reduced in a fixed order, so that every compiled
@@ -842,7 +844,7 @@ impl Acc {
 
 /// One internal step of one pair from `(ou, od)` to `(nu, nd)`: every node sends `u'` left and
 /// `d'` right, then the boundaries; `base` is the prescribed `p` at the base after the shift.
-/// With `TRACK`, returns the extremes of the old `u - d`.
+/// With `TRACK`, returns the smallest old `u - d`; with `VISC`, the smallest old strain.
 #[inline(always)]
 fn sweep<const SHIFT: bool, const TRACK: bool, const VISC: bool, const V: u8>(
     e: f64,
@@ -850,7 +852,7 @@ fn sweep<const SHIFT: bool, const TRACK: bool, const VISC: bool, const V: u8>(
     new: (&mut [f64], &mut [f64]),
     (base, shift): (f64, f64),
     visc: Visc<'_>,
-) -> (f64, f64, f64) {
+) -> (f64, f64) {
     #[cfg(target_arch = "x86_64")]
     if V == AVX2 && old.0.len() >= LANES + 2 {
         // SAFETY: V is AVX2 only inside the `avx2` module's entry points, which run on CPUs
@@ -897,7 +899,7 @@ fn portable_sweep<const SHIFT: bool, const TRACK: bool, const VISC: bool>(
     (nu, nd): (&mut [f64], &mut [f64]),
     (base, shift): (f64, f64),
     mut visc: Visc<'_>,
-) -> (f64, f64, f64) {
+) -> (f64, f64) {
     // One check of every length up front, so that the indexing below needs none.
     let len = ou.len();
     assert!(len >= 2 && od.len() == len && nu.len() == len && nd.len() == len);
@@ -944,12 +946,8 @@ fn portable_sweep<const SHIFT: bool, const TRACK: bool, const VISC: bool>(
     }
     nd[0] = closure::base(nu[0], base);
     nu[n] = closure::free_head(nd[n]);
-    let (lo, hi) = if TRACK {
-        acc.reduce()
-    } else {
-        (f64::INFINITY, f64::NEG_INFINITY)
-    };
-    (lo, hi, strain.reduce().0)
+    let lo = if TRACK { acc.reduce().0 } else { f64::INFINITY };
+    (lo, strain.reduce().0)
 }
 
 /// What one interior node `(u, d)` sends: `u'` to the left, `d'` to the right (shifted), and
@@ -1048,7 +1046,7 @@ mod avx2 {
         (nu, nd): (&mut [f64], &mut [f64]),
         (base, shift): (f64, f64),
         mut visc: Visc<'_>,
-    ) -> (f64, f64, f64) {
+    ) -> (f64, f64) {
         let len = ou.len();
         assert!(len >= LANES + 2 && od.len() == len && nu.len() == len && nd.len() == len);
         if VISC {
@@ -1057,10 +1055,7 @@ mod avx2 {
         let (n, m) = (len - 1, len - 2);
         let (ev, sv) = (_mm256_set1_pd(e), _mm256_set1_pd(shift));
         let (cev, cfv) = (_mm256_set1_pd(visc.ce), _mm256_set1_pd(visc.cf));
-        let (mut mn, mut mx) = (
-            [_mm256_set1_pd(f64::INFINITY); 2],
-            [_mm256_set1_pd(f64::NEG_INFINITY); 2],
-        );
+        let mut mn = [_mm256_set1_pd(f64::INFINITY); 2];
         let mut smn = [_mm256_set1_pd(f64::INFINITY); 2];
         // Interior nodes j = 1 ..= n - 1 (m of them) send u' to j - 1 and d' to j + 1.
         let (su, sd) = (ou[1..].as_ptr(), od[1..].as_ptr());
@@ -1092,7 +1087,6 @@ mod avx2 {
                     _mm256_storeu_pd(right.add(i), r);
                     if TRACK {
                         mn[h] = _mm256_min_pd(diff, mn[h]);
-                        mx[h] = _mm256_max_pd(diff, mx[h]);
                     }
                     if VISC {
                         // The fields have length len (checked above): nodes 1 + i .. 5 + i.
@@ -1112,29 +1106,21 @@ mod avx2 {
         nu[n] = super::closure::free_head(nd[n]);
         let strain = if VISC {
             let (e0, en) = (visc.node(0, x0), visc.node(n, xn));
-            let min = |x: f64, m: f64| if x < m { x } else { m };
-            min(en, min(e0, reduce_min(smn)))
+            reduce(smn, e0, en)
         } else {
             f64::INFINITY
         };
         if !TRACK {
-            return (f64::INFINITY, f64::NEG_INFINITY, strain);
+            return (f64::INFINITY, strain);
         }
-        let (lo, hi) = reduce(mn, mx, x0, xn);
-        (lo, hi, strain)
+        (reduce(mn, x0, xn), strain)
     }
 
-    /// The per-lane extremes of two register pairs and the two ends, reduced in a fixed order.
+    /// The per-lane minima of two registers and the two ends, reduced in a fixed order.
     #[target_feature(enable = "avx2")]
-    fn reduce(mn: [__m256d; 2], mx: [__m256d; 2], x0: f64, xn: f64) -> (f64, f64) {
-        let (lo, hi) = (_mm256_min_pd(mn[0], mn[1]), _mm256_max_pd(mx[0], mx[1]));
-        let lo = _mm_min_pd(_mm256_castpd256_pd128(lo), _mm256_extractf128_pd::<1>(lo));
-        let hi = _mm_max_pd(_mm256_castpd256_pd128(hi), _mm256_extractf128_pd::<1>(hi));
-        let lo = _mm_cvtsd_f64(_mm_min_sd(lo, _mm_unpackhi_pd(lo, lo)));
-        let hi = _mm_cvtsd_f64(_mm_max_sd(hi, _mm_unpackhi_pd(hi, hi)));
+    fn reduce(mn: [__m256d; 2], x0: f64, xn: f64) -> f64 {
         let min = |x: f64, m: f64| if x < m { x } else { m };
-        let max = |x: f64, m: f64| if x > m { x } else { m };
-        (min(xn, min(x0, lo)), max(xn, max(x0, hi)))
+        min(xn, min(x0, reduce_min(mn)))
     }
 
     /// The per-lane minima of two registers, reduced.
@@ -1143,31 +1129,6 @@ mod avx2 {
         let lo = _mm256_min_pd(mn[0], mn[1]);
         let lo = _mm_min_pd(_mm256_castpd256_pd128(lo), _mm256_extractf128_pd::<1>(lo));
         _mm_cvtsd_f64(_mm_min_sd(lo, _mm_unpackhi_pd(lo, lo)))
-    }
-
-    /// [`super::memory_strain`] for at least `LANES` nodes, with the same operations per node.
-    #[target_feature(enable = "avx2")]
-    pub(super) fn memory_strain(a1: f64, a2: f64, lat: &Pair) -> f64 {
-        let count = lat.u.len();
-        assert!(count >= LANES && lat.d.len() == count && lat.w.len() == count);
-        let (a1v, a2v) = (_mm256_set1_pd(a1), _mm256_set1_pd(a2));
-        let mut mn = [_mm256_set1_pd(f64::INFINITY); 2];
-        let (u, d, w) = (lat.u.as_ptr(), lat.d.as_ptr(), lat.w.as_ptr());
-        for_chunks(count, |o| {
-            for (h, m) in mn.iter_mut().enumerate() {
-                let i = o + 4 * h;
-                // SAFETY: for_chunks gives o + LANES <= count, the length of every field read.
-                unsafe {
-                    let x = _mm256_sub_pd(_mm256_loadu_pd(u.add(i)), _mm256_loadu_pd(d.add(i)));
-                    let eps = _mm256_sub_pd(
-                        _mm256_mul_pd(a1v, x),
-                        _mm256_mul_pd(a2v, _mm256_loadu_pd(w.add(i))),
-                    );
-                    *m = _mm256_min_pd(eps, *m);
-                }
-            }
-        });
-        reduce_min(mn)
     }
 
     /// [`super::memory_sweep`] for at least `LANES + 2` nodes: pass 1 in chunks of `LANES` (the
@@ -1179,10 +1140,10 @@ mod avx2 {
     pub(super) fn memory_sweep<const SHIFT: bool, const TRACK: bool>(
         e: f64,
         m: &Memory,
+        (a1, a2): (f64, f64),
         old: &Pair,
         new: &mut Pair,
-        base: f64,
-        shift: f64,
+        (base, shift): (f64, f64),
     ) -> (f64, f64) {
         let len = old.u.len();
         assert!(len >= LANES + 2 && old.d.len() == len && old.w.len() == len);
@@ -1198,12 +1159,11 @@ mod avx2 {
             _mm256_set1_pd(m.c2),
             _mm256_set1_pd(m.psi),
         );
-        let (mut mn, mut mx) = (
-            [_mm256_set1_pd(f64::INFINITY); 2],
-            [_mm256_set1_pd(f64::NEG_INFINITY); 2],
-        );
+        let (a1v, a2v) = (_mm256_set1_pd(a1), _mm256_set1_pd(a2));
+        let mut mn = [_mm256_set1_pd(f64::INFINITY); 2];
+        let mut smn = [_mm256_set1_pd(f64::INFINITY); 2];
         // Pass 1: interior nodes j = 1 ..= n - 1 (count of them) send U to j - 1 and D to
-        // j + 1 and keep r mu.
+        // j + 1 and keep r mu; with TRACK, the extremes of x and of the strain a1 x - a2 w.
         let (su, sd, sw) = (
             old.u[1..].as_ptr(),
             old.d[1..].as_ptr(),
@@ -1230,12 +1190,14 @@ mod avx2 {
                     _mm256_storeu_pd(keep.add(i), k);
                     if TRACK {
                         mn[h] = _mm256_min_pd(x, mn[h]);
-                        mx[h] = _mm256_max_pd(x, mx[h]);
+                        let eps = _mm256_sub_pd(_mm256_mul_pd(a1v, x), _mm256_mul_pd(a2v, w));
+                        smn[h] = _mm256_min_pd(eps, smn[h]);
                     }
                 }
             }
         });
         let (x0, xn) = super::memory_ends_send(e, m, old, new);
+        let (e0, en) = (a1 * x0 - a2 * old.w[0], a1 * xn - a2 * old.w[len - 1]);
         // Pass 2: interior nodes 1 ..= n - 1 in place.
         let (pu, pd, pw) = (
             new.u[1..].as_mut_ptr(),
@@ -1269,9 +1231,9 @@ mod avx2 {
         }
         super::memory_ends_close::<SHIFT>(m, new, base, shift);
         if !TRACK {
-            return (f64::INFINITY, f64::NEG_INFINITY);
+            return (f64::INFINITY, f64::INFINITY);
         }
-        reduce(mn, mx, x0, xn)
+        (reduce(mn, x0, xn), reduce(smn, e0, en))
     }
 }
 

@@ -326,8 +326,6 @@ struct VelScalars {
     peak: f64,
     peak_position: f64,
     peak_time: f64,
-    /// Largest `|sigma|` seen.
-    max_abs_stress: f64,
     /// Most compressive total strain so far (negative), where and when.
     peak_strain: f64,
     peak_strain_position: f64,
@@ -352,7 +350,6 @@ impl VelScalars {
         peak: 0.0,
         peak_position: 0.0,
         peak_time: 0.0,
-        max_abs_stress: 0.0,
         peak_strain: 0.0,
         peak_strain_position: 0.0,
         peak_strain_time: 0.0,
@@ -367,7 +364,6 @@ impl VelScalars {
         kernel::Tracking {
             beta,
             peak: self.peak,
-            max_abs: self.max_abs_stress,
             found: None,
             strain: self.peak_strain,
             strain_found: None,
@@ -546,7 +542,6 @@ impl Velocity {
             st.peak_position = node_position(&rod.grid, &rod.params, node);
             st.peak_time = rod.grid.grid_time(s0 + k);
         }
-        st.max_abs_stress = tracking.max_abs;
         st.peak_hip = tracking.hip;
         if let Some((node, k)) = tracking.strain_found {
             st.peak_strain = tracking.strain;
@@ -574,15 +569,10 @@ impl Velocity {
             if let Some(x) = &rod.grid.coeffs.cross {
                 kernel::cross_track(x, lat, &mut tracking, 0);
             } else {
-                let extremes = lat.extremes();
-                tracking.fold(extremes, lat, 0);
+                let min = lat.min_difference();
+                tracking.fold(min, lat, 0);
                 tracking.fold_hip(lat);
-                tracking.fold_strain::<{ kernel::PORTABLE }>(
-                    &rod.grid.coeffs.strain,
-                    lat,
-                    extremes.0,
-                    0,
-                );
+                tracking.fold_strain(&rod.grid.coeffs.strain, lat, min, 0);
             }
             self.record(&tracking, self.st.step, rod);
             self.st.folded = true;

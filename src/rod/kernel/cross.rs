@@ -10,15 +10,12 @@ use crate::rod::law::cross::{self, Cross};
 /// The stress and strain extremes of the rate-dependent Maxwell rod's velocity lattice `lat`
 /// into `tracking`, `k` internal steps after the first (see [`super::law::cross`]).
 pub(crate) fn cross_track(x: &Cross, lat: &Pair, tracking: &mut Tracking, k: u64) {
-    let (mut lo, mut node, mut hi) = (f64::INFINITY, 0, f64::NEG_INFINITY);
+    let (mut lo, mut node) = (f64::INFINITY, 0);
     let (mut elo, mut enode) = (f64::INFINITY, 0);
     for i in 0..lat.u.len() {
         let s = x.stress(lat.u[i], lat.d[i], lat.w[i]);
         if s < lo {
             (lo, node) = (s, i);
-        }
-        if s > hi {
-            hi = s;
         }
         let eps = x.strain(lat.u[i], lat.d[i], lat.w[i], lat.f[i]);
         if eps < elo {
@@ -28,10 +25,6 @@ pub(crate) fn cross_track(x: &Cross, lat: &Pair, tracking: &mut Tracking, k: u64
     if lo < tracking.peak {
         tracking.peak = lo;
         tracking.found = Some((node, k));
-    }
-    let abs = hi.max(-lo);
-    if abs > tracking.max_abs {
-        tracking.max_abs = abs;
     }
     let hip = x.stress(lat.u[0], lat.d[0], lat.w[0]);
     if hip < tracking.hip {
