@@ -21,8 +21,24 @@
 //! (`q'` and the memory are unchanged).
 //!
 //! The update is out of place (old lattice to new), so the lattice at the start of a
-//! communication step stays intact for a rollback without a copy. The stress extremes of the old
-//! lattice come out of the same sweep (`beta > 0`, so those of `u - d` give them).
+//! communication step stays intact for a rollback without a copy. The smallest stress and the
+//! smallest total strain of the old lattice come out of the same sweep (`beta > 0`, so the
+//! smallest `u - d` gives the stress).
+//!
+//! # Cost
+//!
+//! Counted in vector operations per four nodes and internal step (AVX2, loads and stores
+//! included): the transport laws' acceleration pair takes 8 (two loads, four arithmetic, two
+//! stores); their velocity pair 12 more with the shift and the stress minimum; the Maxwell rod's
+//! viscous-strain field 6 on top (its load, renewal and store, the strain and its minimum: the
+//! total strain depends on the node's stress history, so it is a field, renewed at every node
+//! and step). The standard linear solid's two passes take 27 for the acceleration pair and 34
+//! for the velocity pair (three fields read and written twice, the memory's share and renewal,
+//! the strain): about 2.3 times the Maxwell rod's 26. One pass per step, which would keep the
+//! arrivals in registers, still reads and writes three fields and needs at least 13 arithmetic
+//! operations a pair: about 43 against 26, 1.65 times. Each step also has a fixed part (the
+//! closures, the hooks, the peaks' bookkeeping: some 380 instructions for the Maxwell rod),
+//! which weighs at N = 100 and not at N = 1000.
 //!
 //! One internal step multiplies the largest `|u|`, `|d|`, `|w|` of a pair by at most the law's
 //! `growth` (1 for the transport laws, whose update is a convex combination) and adds at most

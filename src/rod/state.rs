@@ -1,6 +1,6 @@
 //! The rod's state as bytes, for FMU states that outlive the process.
 //!
-//! Layout (little endian), declared once in [`layout!`] below, which writes both the encoder
+//! Layout (little endian), declared once in `layout!` below, which writes both the encoder
 //! and the decoder of the fixed part: the parameters, the scalar state, the outputs and their
 //! rates; then the nodal arrays (the kernel's node variables `u, d` and, for the laws with a
 //! memory, `w`, of the acceleration pair and then of the velocity pair, caught up, so that a

@@ -8,7 +8,7 @@ use crate::rod::closure;
 use crate::rod::law::cross::{self, Cross};
 
 /// The stress and strain extremes of the rate-dependent Maxwell rod's velocity lattice `lat`
-/// into `tracking`, `k` internal steps after the first (see [`super::law::cross`]).
+/// into `tracking`, `k` internal steps after the first (see [`crate::rod::law::cross`]).
 pub(crate) fn cross_track(x: &Cross, lat: &Pair, tracking: &mut Tracking, k: u64) {
     let (mut lo, mut node) = (f64::INFINITY, 0);
     let (mut elo, mut enode) = (f64::INFINITY, 0);
@@ -38,7 +38,7 @@ pub(crate) fn cross_track(x: &Cross, lat: &Pair, tracking: &mut Tracking, k: u64
 }
 
 /// The internal steps of both pairs of the rate-dependent Maxwell rod, in lockstep (see
-/// [`super::law::cross`]): the velocity pair's lattices `vel` in `vel_order`, the acceleration
+/// [`crate::rod::law::cross`]): the velocity pair's lattices `vel` in `vel_order`, the acceleration
 /// pair's `acc` in `acc_order`; the acceleration pair's `w` carries the velocity pair's
 /// `p = (|r| / r_h)^n` at the same grid time. A free head (the parameters refuse a head mass
 /// with this law). The same source for every variant: the AVX2 one is the portable code

@@ -170,7 +170,7 @@ pub(crate) fn pow(x: f64, y: f64) -> f64 {
 }
 
 /// `x^y` for `0 <= x <= f64::MAX` and `0 < y < 1`, without branches or calls (so that a loop
-/// of it vectorizes): [`ln`] and [`exp`] with their range checks replaced by the ranges these
+/// of it vectorizes): `ln` and `exp` with their range checks replaced by the ranges these
 /// arguments have. `x` is taken at least `f64::MIN_POSITIVE` (a subnormal `x` is raised as the
 /// smallest normal number: `x^y` then differs by at most `2^-1022 y`-th powers, below `1e-15`
 /// relative for `y >= 0.05`, and only for rates below `1e-300` of the half rate), 0 gives 0, and

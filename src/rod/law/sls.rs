@@ -66,8 +66,9 @@
 //! Under a held base acceleration `A` the static state `p = 0`, `q = 0`, `s = -rho A (L - x)`,
 //! `m = -(1 - theta) s` is an exact fixed point of the discrete update of the velocity pair
 //! (carried relative to the base, whose velocity grows by `A dt` a step): then
-//! `U = r (1 - g phi) s`, `r mu = -r phi s`, and `u'[i] - u[i] = r (1 - g phi) (s[i+1] - s[i])
-//! - A dt = 0` because `r (1 - g phi) = 1/Z` and `rho dx / Z = dt`.
+//! `U = r (1 - g phi) s`, `r mu = -r phi s`, and
+//! `u'[i] - u[i] = r (1 - g phi) (s[i+1] - s[i]) - A dt = 0` because `r (1 - g phi) = 1/Z` and
+//! `rho dx / Z = dt`.
 //!
 //! # Strain
 //!
