@@ -468,6 +468,8 @@ fn portable_velocity(
     velocity_impl::<PORTABLE>(c, head, pairs, order, hooks, tracking);
 }
 
+/// The internal steps of the acceleration pair, for every law: the sweep, the head's closure,
+/// the head acceleration to the hooks.
 #[inline(always)]
 fn accelerate_impl<const V: u8>(
     c: &Coeffs,
@@ -476,44 +478,19 @@ fn accelerate_impl<const V: u8>(
     order: Order,
     hooks: &mut impl AccelerationHooks,
 ) {
-    if let Some(m) = &c.mem {
-        return accelerate_memory::<V>(c, m, head, pairs, order, hooks);
-    }
     let n = pairs[0].u.len() - 1;
     let (mut from, mut to) = (order.start, order.a);
     for k in 0..order.steps {
         let (old, new) = two(pairs, from, to);
-        let (u, d) = (&mut new.u, &mut new.d);
-        let none = Visc::none();
-        sweep::<false, false, false, V>(
-            c.e,
-            (&old.u, &old.d),
-            (u, d),
-            (hooks.base_a(k), 0.0),
-            none,
-        );
-        close_head(c, None, head, old, new, 0.0);
+        step::<false, false, V>(c, old, new, (hooks.base_a(k), 0.0));
+        close_head(c, head, old, new, 0.0);
         hooks.head(k, head.p(new.u[n], new.d[n]));
         (from, to) = order.after(from, to);
     }
 }
 
-/// A head mass's closure over the free end that the sweeps close: the new `u'` of the head
-/// node (its `d'` is the arrival) and, for a law with a memory, its memory renewed from it.
-#[inline(always)]
-fn close_head(c: &Coeffs, m: Option<&Memory>, head: Head, old: &Pair, new: &mut Pair, dv: f64) {
-    if head == Head::Free {
-        return;
-    }
-    let n = old.u.len() - 1;
-    let (u, _) = head.close(c.r, c.beta, (old.u[n], old.d[n]), new.d[n], dv);
-    new.u[n] = u;
-    if let Some(m) = m {
-        // The sweep renewed it for u' = d', which kept it unchanged.
-        new.w[n] = sls::renewed(m, new.w[n], new.u[n] - new.d[n]);
-    }
-}
-
+/// The internal steps of the velocity pair, for every law: the sweep (with the shift), the
+/// head's closure, the old lattice's peaks to `tracking`, the velocities to the hooks.
 #[inline(always)]
 fn velocity_impl<const V: u8>(
     c: &Coeffs,
@@ -523,94 +500,72 @@ fn velocity_impl<const V: u8>(
     hooks: &mut impl VelocityHooks,
     tracking: &mut Tracking,
 ) {
-    if let Some(m) = &c.mem {
-        return velocity_memory::<V>(c, m, head, pairs, order, hooks, tracking);
-    }
     let n = pairs[0].u.len() - 1;
     let (mut from, mut to) = (order.start, order.a);
     for k in 0..order.steps {
         let (old, new) = two(pairs, from, to);
-        let (u, d) = (&mut new.u, &mut new.d);
         let (dv, shift) = hooks.dv(k);
         // v(0) - v(L) = -w(L).
         let before = -head.p(old.u[n], old.d[n]);
         // The first lattice may have been folded already (when the peaks were read); folding it
         // again changes nothing (the comparisons are strict).
-        let (lo, strain) = match c.strain {
-            Strain::Viscous { ce, cf } => {
-                let visc = Visc {
-                    of: &old.f,
-                    nf: &mut new.f,
-                    ce,
-                    cf,
-                };
-                sweep::<true, true, true, V>(c.e, (&old.u, &old.d), (u, d), (0.0, shift), visc)
-            }
-            _ => sweep::<true, true, false, V>(
-                c.e,
-                (&old.u, &old.d),
-                (u, d),
-                (0.0, shift),
-                Visc::none(),
-            ),
-        };
-        close_head(c, None, head, old, new, shift);
-        tracking.fold(lo, old, k);
-        tracking.fold_hip(old);
-        match c.strain {
-            Strain::Viscous { .. } => tracking.take_strain(&c.strain, old, strain, lo, k),
-            _ => tracking.fold_strain(&c.strain, old, lo, k),
-        }
-        hooks.velocity(dv, before, -head.p(new.u[n], new.d[n]));
-        (from, to) = order.after(from, to);
-    }
-}
-
-/// [`accelerate_impl`] for a law with a memory field.
-#[inline(always)]
-fn accelerate_memory<const V: u8>(
-    c: &Coeffs,
-    m: &Memory,
-    head: Head,
-    pairs: &mut [Pair; 3],
-    order: Order,
-    hooks: &mut impl AccelerationHooks,
-) {
-    let n = pairs[0].u.len() - 1;
-    let (mut from, mut to) = (order.start, order.a);
-    for k in 0..order.steps {
-        let (old, new) = two(pairs, from, to);
-        memory_sweep::<false, false, V>(c.e, m, c.strain, old, new, (hooks.base_a(k), 0.0));
-        close_head(c, Some(m), head, old, new, 0.0);
-        hooks.head(k, head.p(new.u[n], new.d[n]));
-        (from, to) = order.after(from, to);
-    }
-}
-
-/// [`velocity_impl`] for a law with a memory field.
-#[inline(always)]
-fn velocity_memory<const V: u8>(
-    c: &Coeffs,
-    m: &Memory,
-    head: Head,
-    pairs: &mut [Pair; 3],
-    order: Order,
-    hooks: &mut impl VelocityHooks,
-    tracking: &mut Tracking,
-) {
-    let n = pairs[0].u.len() - 1;
-    let (mut from, mut to) = (order.start, order.a);
-    for k in 0..order.steps {
-        let (old, new) = two(pairs, from, to);
-        let (dv, shift) = hooks.dv(k);
-        let before = -head.p(old.u[n], old.d[n]);
-        let (lo, strain) = memory_sweep::<true, true, V>(c.e, m, c.strain, old, new, (0.0, shift));
-        close_head(c, Some(m), head, old, new, shift);
+        let (lo, strain) = step::<true, true, V>(c, old, new, (0.0, shift));
+        close_head(c, head, old, new, shift);
         tracking.fold(lo, old, k);
         tracking.fold_hip(old);
         tracking.take_strain(&c.strain, old, strain, lo, k);
         hooks.velocity(dv, before, -head.p(new.u[n], new.d[n]));
         (from, to) = order.after(from, to);
+    }
+}
+
+/// One internal step's sweep of a pair from `old` to `new` for the law of `c`: `base` the
+/// prescribed `p` at the base, `shift` the velocity shift. With `TRACK`, returns the smallest
+/// `u - d` and the smallest total strain of `old`.
+#[inline(always)]
+fn step<const SHIFT: bool, const TRACK: bool, const V: u8>(
+    c: &Coeffs,
+    old: &Pair,
+    new: &mut Pair,
+    bs: (f64, f64),
+) -> (f64, f64) {
+    if let Some(m) = &c.mem {
+        return memory_sweep::<SHIFT, TRACK, V>(c.e, m, c.strain, old, new, bs);
+    }
+    let (ou, od) = (&old.u[..], &old.d[..]);
+    let (nu, nd) = (&mut new.u[..], &mut new.d[..]);
+    let (lo, strain) = match c.strain {
+        Strain::Viscous { ce, cf } if TRACK => {
+            let visc = Visc {
+                of: &old.f,
+                nf: &mut new.f,
+                ce,
+                cf,
+            };
+            sweep::<SHIFT, TRACK, true, V>(c.e, (ou, od), (nu, nd), bs, visc)
+        }
+        _ => sweep::<SHIFT, TRACK, false, V>(c.e, (ou, od), (nu, nd), bs, Visc::none()),
+    };
+    match c.strain {
+        // ce > 0: the smallest strain is at the smallest u - d.
+        Strain::Elastic { ce } => (lo, ce * lo),
+        _ => (lo, strain),
+    }
+}
+
+/// A head mass's closure over the free end that the sweeps close: the new `u'` of the head
+/// node (its `d'` is the arrival) and, for a law with a memory, its memory renewed from it.
+#[inline(always)]
+fn close_head(c: &Coeffs, head: Head, old: &Pair, new: &mut Pair, dv: f64) {
+    if head == Head::Free {
+        return;
+    }
+    let n = old.u.len() - 1;
+    let (u, _) = head.close(c.r, c.beta, (old.u[n], old.d[n]), new.d[n], dv);
+    new.u[n] = u;
+    if let Some(m) = &c.mem {
+        // The sweep renewed it for u' = d', which kept it unchanged.
+        new.w[n] = sls::renewed(m, new.w[n], new.u[n] - new.d[n]);
     }
 }
 
