@@ -14,7 +14,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ViscoelasticSpine"
-  instantiationToken="{863b4e01-8242-56c0-aec2-618970551693}"
+  instantiationToken="{b2cdefa5-b774-aa80-5c9e-aa14ee3cc170}"
   description="Viscoelastic (Maxwell) rod model of the human spine under +Gz base acceleration (1968): head acceleration, stress along the spine, compression and peaks"
   author="ViscoelasticSpine developers"
   version="0.1.0"
@@ -195,6 +195,8 @@
       description="True once the total strain passed strainLimit or the internal step stopped resolving the relaxation time (stays true until a reset): the response is outside the model's validity range"/>
     <Boolean name="lumbarLoadExceeded" valueReference="36" causality="output" variability="discrete"
       description="True once peakLumbarLoad passed lumbarLoadLimit (stays true until a reset)"/>
+    <Boolean name="relaxationUnresolved" valueReference="42" causality="output" variability="discrete"
+      description="True once the internal step was not well below the dashpot's relaxation time (more cells needed; stays true until a reset): one of the two reasons for validityExceeded, the other being the strain"/>
     <Boolean name="gravityPreload" valueReference="37" causality="parameter" variability="fixed"
       start="false"
       description="Gravity acts on the rod and the head from the static 1 g state (the occupant seated); stresses and strains are then totals. Elastic and StandardLinearSolid only (the Maxwell rod has no static state)"/>
@@ -232,6 +234,7 @@
     <Output valueReference="33" dependencies=""/>
     <Output valueReference="35" dependencies=""/>
     <Output valueReference="36" dependencies=""/>
+    <Output valueReference="42" dependencies=""/>
     <Output valueReference="100" dependencies=""/>
     <InitialUnknown valueReference="8"/>
     <InitialUnknown valueReference="9"/>
@@ -256,6 +259,7 @@
     <InitialUnknown valueReference="33"/>
     <InitialUnknown valueReference="35"/>
     <InitialUnknown valueReference="36"/>
+    <InitialUnknown valueReference="42"/>
     <InitialUnknown valueReference="100"/>
   </ModelStructure>
 

@@ -31,7 +31,8 @@ pub const RESOLUTION_FRACTION: f64 = 0.1;
 pub const STEP_BUDGET_CELL_UPDATES: f64 = 1e8;
 
 /// Version of the byte layout of [`SpineModel::encode_state`]: states of another version are
-/// refused (6: the lumbar load's peak is the rod's, no longer a field of its own).
+/// refused (6: the lumbar load's peak is the rod's, no longer a field of its own; the verdict
+/// `relaxationUnresolved`).
 const STATE_VERSION: u8 = 6;
 
 /// Checks a cross-section area alone.
@@ -84,12 +85,31 @@ pub struct SpineModel {
     /// `strainLimit` and `lumbarLoadLimit`.
     strain_limit: f64,
     lumbar_limit: f64,
-    /// `validityExceeded` and `lumbarLoadExceeded` once they have been seen true (they stay
-    /// true until a reset); updated when read, from the caught-up rod.
-    latched: Cell<(bool, bool)>,
+    /// The Boolean verdicts once they have been seen true (they stay true until a reset);
+    /// updated when read, from the caught-up rod.
+    latched: Cell<Verdicts>,
     /// The host's start time: the rod starts at 0, the peak times are reported on the host's
     /// clock.
     start_time: f64,
+}
+
+/// The Boolean verdicts of the run so far.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Verdicts {
+    /// `validityExceeded`.
+    valid: bool,
+    /// `lumbarLoadExceeded`.
+    lumbar: bool,
+    /// `relaxationUnresolved`.
+    unresolved: bool,
+}
+
+impl Verdicts {
+    const NONE: Verdicts = Verdicts {
+        valid: false,
+        lumbar: false,
+        unresolved: false,
+    };
 }
 
 const ZERO: Outputs = Outputs {
@@ -152,28 +172,35 @@ impl SpineModel {
         rod.internal_step_size() <= RESOLUTION_FRACTION * rod.smallest_relaxation_time()
     }
 
-    /// `(validityExceeded, lumbarLoadExceeded)`, from the caught-up rod, latched.
-    fn verdicts(&self) -> (bool, bool) {
-        let (mut valid, mut lumbar) = self.latched.get();
+    /// The verdicts, from the caught-up rod, latched.
+    fn verdicts(&self) -> Verdicts {
+        let mut v = self.latched.get();
         if let Some(rod) = &self.rod {
-            valid |= rod.max_strain() > self.strain_limit
+            v.unresolved |= !self.resolves_relaxation();
+            v.valid |= rod.max_strain() > self.strain_limit
                 || rod.strain_at_communication_point() > self.strain_limit
-                || !self.resolves_relaxation();
-            lumbar |= self.peak_lumbar_load() > self.lumbar_limit;
+                || v.unresolved;
+            v.lumbar |= self.peak_lumbar_load() > self.lumbar_limit;
         }
-        self.latched.set((valid, lumbar));
-        (valid, lumbar)
+        self.latched.set(v);
+        v
     }
 
     /// `validityExceeded`: the total strain passed `strainLimit` or the grid does not resolve
     /// the relaxation.
     pub fn validity_exceeded(&self) -> bool {
-        self.verdicts().0
+        self.verdicts().valid
     }
 
     /// `lumbarLoadExceeded`: `peakLumbarLoad` passed `lumbarLoadLimit`.
     pub fn lumbar_load_exceeded(&self) -> bool {
-        self.verdicts().1
+        self.verdicts().lumbar
+    }
+
+    /// `relaxationUnresolved`: the internal step is not well below the relaxation time (one of
+    /// the reasons for `validityExceeded`, the other being the strain).
+    pub fn relaxation_unresolved(&self) -> bool {
+        self.verdicts().unresolved
     }
 
     /// The material that initialization uses: `materialCode` when it is not 0.
@@ -253,7 +280,7 @@ impl Model for SpineModel {
             material_code: start::MATERIAL_CODE,
             strain_limit: start::STRAIN_LIMIT,
             lumbar_limit: start::LUMBAR_LOAD_LIMIT,
-            latched: Cell::new((false, false)),
+            latched: Cell::new(Verdicts::NONE),
             start_time: 0.0,
         }
     }
@@ -391,6 +418,7 @@ impl Model for SpineModel {
             // The Booleans, as 0 or 1.
             vr::VALIDITY_EXCEEDED => i64::from(self.validity_exceeded()),
             vr::LUMBAR_LOAD_EXCEEDED => i64::from(self.lumbar_load_exceeded()),
+            vr::RELAXATION_UNRESOLVED => i64::from(self.relaxation_unresolved()),
             vr::GRAVITY_PRELOAD => i64::from(self.params.gravity_preload),
             vr::RATE_DEPENDENT_VISCOSITY => i64::from(self.params.rate_dependent_viscosity),
             other => return Err(format!("no integer variable has value reference {other}")),
@@ -512,7 +540,7 @@ impl Model for SpineModel {
         self.dri = Dri::REST;
         self.strain_warned = false;
         self.resolution_warned = false;
-        self.latched.set((false, false));
+        self.latched.set(Verdicts::NONE);
         Ok(())
     }
 
@@ -639,8 +667,12 @@ impl Model for SpineModel {
         for x in [self.strain_limit, self.lumbar_limit] {
             out.extend_from_slice(&x.to_le_bytes());
         }
-        let (valid, lumbar) = self.latched.get();
-        out.extend_from_slice(&[u8::from(valid), u8::from(lumbar)]);
+        let v = self.latched.get();
+        out.extend_from_slice(&[
+            u8::from(v.valid),
+            u8::from(v.lumbar),
+            u8::from(v.unresolved),
+        ]);
         match &self.rod {
             Some(rod) => {
                 out.push(1);
@@ -718,8 +750,12 @@ impl Model for SpineModel {
         code.copy_from_slice(take(8)?);
         let material_code = i64::from_le_bytes(code);
         let (strain_limit, lumbar_limit) = (f64_at(take(8)?), f64_at(take(8)?));
-        let flags = take(2)?;
-        let latched = (flags[0] != 0, flags[1] != 0);
+        let flags = take(3)?;
+        let latched = Verdicts {
+            valid: flags[0] != 0,
+            lumbar: flags[1] != 0,
+            unresolved: flags[2] != 0,
+        };
         let has_rod = take(1)?[0];
         let rest: &[u8] = r;
         let params = RodParams {

@@ -193,6 +193,24 @@ impl Slave {
         }
     }
 
+    fn get_bool(&mut self, vr: u32) -> bool {
+        // SAFETY: a live instance; one value reference, room for one value.
+        let (s, x) = unsafe {
+            match self.v {
+                V::Two => {
+                    let mut x: c_int = 2;
+                    (f2::fmi2GetBoolean(self.c, &vr, 1, &mut x), x != 0)
+                }
+                V::Three => {
+                    let mut x: u8 = 2;
+                    (f3::fmi3GetBoolean(self.c, &vr, 1, &mut x, 1), x != 0)
+                }
+            }
+        };
+        assert_eq!(s, OK, "get {vr}: {}", self.last());
+        x
+    }
+
     fn set_int(&mut self, vr: u32, x: i32) -> c_int {
         unsafe {
             match self.v {
@@ -924,10 +942,15 @@ fn unresolved_relaxation_is_warned_at_initialization() {
             s.last()
         );
         assert_eq!(s.step(1e-3), OK, "logged once");
+        // The outputs say it too, and which reason: the strain is still tiny.
+        assert!(s.get_bool(vr::RELAXATION_UNRESOLVED) && s.get_bool(vr::VALIDITY_EXCEEDED));
+        assert!(s.get(vr::PEAK_STRAIN) < 1e-3);
         // The default constants are well resolved.
         let mut d = Slave::new(v);
         d.init();
         assert_eq!(d.exit_init(), OK);
+        assert_eq!(d.step(1e-3), OK);
+        assert!(!d.get_bool(vr::RELAXATION_UNRESOLVED) && !d.get_bool(vr::VALIDITY_EXCEEDED));
     }
 }
 
@@ -1062,6 +1085,7 @@ fn the_resolution_warning_follows_the_smallest_effective_relaxation_time() {
         }
         assert!(warned.is_some(), "no resolution warning");
         assert!(s.last().contains("rate-dependent dashpot"), "{}", s.last());
+        assert!(s.get_bool(vr::RELAXATION_UNRESOLVED));
         // The linear dashpot under the same input stays resolved.
         let mut l = Slave::new(v);
         logging_on(&l, v);
@@ -1073,5 +1097,6 @@ fn the_resolution_warning_follows_the_smallest_effective_relaxation_time() {
             l.step(1e-3);
             assert!(!l.last().contains("relaxation"), "{}", l.last());
         }
+        assert!(!l.get_bool(vr::RELAXATION_UNRESOLVED));
     }
 }
