@@ -10,9 +10,9 @@ use std::ptr::null_mut;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::MutexGuard;
 
-use crate::instance::Status;
+use crate::instance::{Status, Value};
 use crate::registry::{self, InstanceEntry, StateEntry};
-use crate::{Instance, Model, Version};
+use crate::{Instance, Model, Op, VarType, Version};
 
 /// FMI 2.0 logger: variadic, `message` is a printf format.
 pub type Fmi2LoggerFn = unsafe extern "C" fn(
@@ -351,6 +351,71 @@ fn run_guarded<M: Model>(
             instance.panicked(f, &what)
         }
     }
+}
+
+/// A value type of one version's get and set functions: their names, the type's name in
+/// messages, the variable types it reads and writes, and the names of the two array arguments
+/// in that version's header (for the message on a null array).
+pub struct Family {
+    pub get: &'static str,
+    pub set: &'static str,
+    pub label: &'static str,
+    pub accepts: &'static [VarType],
+    pub vr_arg: &'static str,
+    pub values_arg: &'static str,
+}
+
+/// The get function of `family` in either version: the state machine, the two host arrays as
+/// slices, then the instance's one get loop.
+///
+/// # Safety
+/// `vr` holds `nvr` and `values` `n_values` elements (null only with a count of 0), as the FMI
+/// get functions require.
+pub unsafe fn get_values<M: Model>(
+    c: *mut c_void,
+    version: Version,
+    family: &Family,
+    vr: *const u32,
+    nvr: usize,
+    values: *mut impl Value,
+    n_values: usize,
+) -> c_int {
+    let f = family.get;
+    with_instance::<M>(c, version, f, |inst| {
+        inst.begin(f, Op::Get)?;
+        // SAFETY: the caller's contract on the arrays.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| inst.null_arg(f, family.vr_arg, nvr))?;
+        // SAFETY: the caller's contract on the arrays.
+        let out = unsafe { slice_mut(values, n_values) }
+            .ok_or_else(|| inst.null_arg(f, family.values_arg, n_values))?;
+        Ok(inst.get(f, family.label, family.accepts, vrs, out))
+    }) as c_int
+}
+
+/// The set function of `family` in either version, as [`get_values`].
+///
+/// # Safety
+/// `vr` holds `nvr` and `values` `n_values` elements (null only with a count of 0), as the FMI
+/// set functions require.
+pub unsafe fn set_values<M: Model>(
+    c: *mut c_void,
+    version: Version,
+    family: &Family,
+    vr: *const u32,
+    nvr: usize,
+    values: *const impl Value,
+    n_values: usize,
+) -> c_int {
+    let f = family.set;
+    with_instance::<M>(c, version, f, |inst| {
+        inst.begin(f, Op::Set)?;
+        // SAFETY: the caller's contract on the arrays.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| inst.null_arg(f, family.vr_arg, nvr))?;
+        // SAFETY: the caller's contract on the arrays.
+        let v = unsafe { slice(values, n_values) }
+            .ok_or_else(|| inst.null_arg(f, family.values_arg, n_values))?;
+        Ok(inst.set(f, family.label, family.accepts, vrs, v))
+    }) as c_int
 }
 
 /// Reads the instance behind a handle, for tests and diagnostics: `None` for a handle that is

@@ -4,14 +4,15 @@
 use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::ptr::null_mut;
 
-use crate::ffi::{self, Fmi2CallbackFunctions, Logger};
+use crate::ffi::{self, Family, Fmi2CallbackFunctions, Logger};
 use crate::instance::Status;
-use crate::instance::Value;
 use crate::{Instance, Model, Op, VarType, Version};
 
 pub type Component = *mut c_void;
 pub type FmuStateHandle = *mut c_void;
-const V: Version = Version::Fmi2;
+/// The version of this shell, for the functions it shares with the other one.
+#[doc(hidden)]
+pub const V: Version = Version::Fmi2;
 
 /// fmi2CoSimulation in the fmi2Type enumeration.
 pub const FMI2_COSIMULATION: c_int = 1;
@@ -162,20 +163,13 @@ pub unsafe fn reset<M: Model>(c: Component) -> c_int {
     })
 }
 
-/// A value type of the get and set functions: their names, the type's name in messages, and the
-/// variable types it reads and writes.
-pub struct Family {
-    pub get: &'static str,
-    pub set: &'static str,
-    pub label: &'static str,
-    pub accepts: &'static [VarType],
-}
-
 pub const REAL: Family = Family {
     get: "fmi2GetReal",
     set: "fmi2SetReal",
     label: "Real",
     accepts: &[VarType::Float64],
+    vr_arg: "vr",
+    values_arg: "value",
 };
 
 /// Enumerations are read and written as Integer.
@@ -184,6 +178,8 @@ pub const INTEGER: Family = Family {
     set: "fmi2SetInteger",
     label: "Integer",
     accepts: &[VarType::Int32, VarType::Enumeration],
+    vr_arg: "vr",
+    values_arg: "value",
 };
 
 /// Booleans are `fmi2Boolean` (an `int`) on the host's side.
@@ -192,53 +188,12 @@ pub const BOOLEAN: Family = Family {
     set: "fmi2SetBoolean",
     label: "Boolean",
     accepts: &[VarType::Boolean],
+    vr_arg: "vr",
+    values_arg: "value",
 };
 
-/// fmi2GetReal / fmi2GetInteger / fmi2GetBoolean.
-///
-/// # Safety
-/// FMI 2.0 contract: `vr` and `value` hold `nvr` elements.
-pub unsafe fn get<M: Model>(
-    c: Component,
-    family: &Family,
-    vr: *const c_uint,
-    nvr: usize,
-    value: *mut impl Value,
-) -> c_int {
-    let f = family.get;
-    with!(c, f, |inst: &mut Instance<M>| {
-        inst.begin(f, Op::Get)?;
-        // SAFETY: FMI contract on the arrays.
-        let vrs = unsafe { ffi::slice(vr, nvr) }.ok_or_else(|| inst.null_arg(f, "vr", nvr))?;
-        // SAFETY: FMI contract on the arrays.
-        let values =
-            unsafe { ffi::slice_mut(value, nvr) }.ok_or_else(|| inst.null_arg(f, "value", nvr))?;
-        Ok(inst.get(f, family.label, family.accepts, vrs, values))
-    })
-}
-
-/// fmi2SetReal / fmi2SetInteger.
-///
-/// # Safety
-/// FMI 2.0 contract: `vr` and `value` hold `nvr` elements.
-pub unsafe fn set<M: Model>(
-    c: Component,
-    family: &Family,
-    vr: *const c_uint,
-    nvr: usize,
-    value: *const impl Value,
-) -> c_int {
-    let f = family.set;
-    with!(c, f, |inst: &mut Instance<M>| {
-        inst.begin(f, Op::Set)?;
-        // SAFETY: FMI contract on the arrays.
-        let vrs = unsafe { ffi::slice(vr, nvr) }.ok_or_else(|| inst.null_arg(f, "vr", nvr))?;
-        // SAFETY: FMI contract on the arrays.
-        let values =
-            unsafe { ffi::slice(value, nvr) }.ok_or_else(|| inst.null_arg(f, "value", nvr))?;
-        Ok(inst.set(f, family.label, family.accepts, vrs, values))
-    })
-}
+/// The get and set functions of these families, one pair for both versions.
+pub use crate::ffi::{get_values, set_values};
 
 /// Get or set of a type this model has no variables of (Boolean, String): the state machine
 /// applies, both arrays must be given for their count, then only an empty call succeeds.
@@ -561,19 +516,19 @@ macro_rules! __export_fmi2 {
             fn fmi2Terminate(c: *mut c_void) -> c_int => terminate(c);
             fn fmi2Reset(c: *mut c_void) -> c_int => reset(c);
             fn fmi2GetReal(c: *mut c_void, vr: *const c_uint, n: usize, v: *mut f64) -> c_int
-                => get(c, &s::REAL, vr, n, v);
+                => get_values(c, s::V, &s::REAL, vr, n, v, n);
             fn fmi2GetInteger(c: *mut c_void, vr: *const c_uint, n: usize, v: *mut c_int) -> c_int
-                => get(c, &s::INTEGER, vr, n, v);
+                => get_values(c, s::V, &s::INTEGER, vr, n, v, n);
             fn fmi2GetBoolean(c: *mut c_void, vr: *const c_uint, n: usize, v: *mut c_int) -> c_int
-                => get(c, &s::BOOLEAN, vr, n, v);
+                => get_values(c, s::V, &s::BOOLEAN, vr, n, v, n);
             fn fmi2GetString(c: *mut c_void, vr: *const c_uint, n: usize, v: *mut *const c_char) -> c_int
                 => other_type(c, "fmi2GetString", Get, "String", vr, n, v.is_null());
             fn fmi2SetReal(c: *mut c_void, vr: *const c_uint, n: usize, v: *const f64) -> c_int
-                => set(c, &s::REAL, vr, n, v);
+                => set_values(c, s::V, &s::REAL, vr, n, v, n);
             fn fmi2SetInteger(c: *mut c_void, vr: *const c_uint, n: usize, v: *const c_int) -> c_int
-                => set(c, &s::INTEGER, vr, n, v);
+                => set_values(c, s::V, &s::INTEGER, vr, n, v, n);
             fn fmi2SetBoolean(c: *mut c_void, vr: *const c_uint, n: usize, v: *const c_int) -> c_int
-                => set(c, &s::BOOLEAN, vr, n, v);
+                => set_values(c, s::V, &s::BOOLEAN, vr, n, v, n);
             fn fmi2SetString(c: *mut c_void, vr: *const c_uint, n: usize, v: *const *const c_char) -> c_int
                 => other_type(c, "fmi2SetString", Set, "String", vr, n, v.is_null());
             fn fmi2GetFMUstate(c: *mut c_void, st: *mut *mut c_void) -> c_int => get_fmu_state(c, st);

@@ -6,14 +6,15 @@
 use std::ffi::{c_char, c_int, c_void};
 use std::ptr::null_mut;
 
-use crate::ffi::{self, Fmi3LogFn, Logger};
+use crate::ffi::{self, Family, Fmi3LogFn, Logger};
 use crate::instance::Status;
-use crate::instance::Value;
 use crate::{Instance, Model, Op, VarType, Version};
 
 pub type InstanceHandle = *mut c_void;
 pub type FmuStateHandle = *mut c_void;
-const V: Version = Version::Fmi3;
+/// The version of this shell, for the functions it shares with the other one.
+#[doc(hidden)]
+pub const V: Version = Version::Fmi3;
 
 pub fn get_version() -> *const c_char {
     c"3.0".as_ptr()
@@ -177,20 +178,13 @@ pub unsafe fn reset<M: Model>(c: InstanceHandle) -> c_int {
     })
 }
 
-/// A value type of the get and set functions: their names, the type's name in messages, and the
-/// variable types it reads and writes.
-pub struct Family {
-    pub get: &'static str,
-    pub set: &'static str,
-    pub label: &'static str,
-    pub accepts: &'static [VarType],
-}
-
 pub const FLOAT64: Family = Family {
     get: "fmi3GetFloat64",
     set: "fmi3SetFloat64",
     label: "Float64",
     accepts: &[VarType::Float64],
+    vr_arg: "valueReferences",
+    values_arg: "values",
 };
 
 pub const INT32: Family = Family {
@@ -198,6 +192,8 @@ pub const INT32: Family = Family {
     set: "fmi3SetInt32",
     label: "Int32",
     accepts: &[VarType::Int32],
+    vr_arg: "valueReferences",
+    values_arg: "values",
 };
 
 /// Enumerations are read and written with fmi3GetInt64 / fmi3SetInt64.
@@ -206,6 +202,8 @@ pub const INT64: Family = Family {
     set: "fmi3SetInt64",
     label: "Int64",
     accepts: &[VarType::Enumeration],
+    vr_arg: "valueReferences",
+    values_arg: "values",
 };
 
 /// Booleans are read and written as the host's bytes.
@@ -214,57 +212,12 @@ pub const BOOLEAN: Family = Family {
     set: "fmi3SetBoolean",
     label: "Boolean",
     accepts: &[VarType::Boolean],
+    vr_arg: "valueReferences",
+    values_arg: "values",
 };
 
-/// fmi3GetFloat64 / fmi3GetInt32 / fmi3GetInt64 / fmi3GetBoolean.
-///
-/// # Safety
-/// FMI 3.0 contract: `vr` holds `nvr` and `values` `n_values` elements.
-pub unsafe fn get<M: Model>(
-    c: InstanceHandle,
-    family: &Family,
-    vr: *const u32,
-    nvr: usize,
-    values: *mut impl Value,
-    n_values: usize,
-) -> c_int {
-    let f = family.get;
-    with!(c, f, |inst: &mut Instance<M>| {
-        inst.begin(f, Op::Get)?;
-        // SAFETY: FMI contract on the arrays.
-        let vrs = unsafe { ffi::slice(vr, nvr) }
-            .ok_or_else(|| inst.null_arg(f, "valueReferences", nvr))?;
-        // SAFETY: FMI contract on the arrays.
-        let out = unsafe { ffi::slice_mut(values, n_values) }
-            .ok_or_else(|| inst.null_arg(f, "values", n_values))?;
-        Ok(inst.get(f, family.label, family.accepts, vrs, out))
-    })
-}
-
-/// fmi3SetFloat64 / fmi3SetInt32 / fmi3SetInt64.
-///
-/// # Safety
-/// FMI 3.0 contract: `vr` holds `nvr` and `values` `n_values` elements.
-pub unsafe fn set<M: Model>(
-    c: InstanceHandle,
-    family: &Family,
-    vr: *const u32,
-    nvr: usize,
-    values: *const impl Value,
-    n_values: usize,
-) -> c_int {
-    let f = family.set;
-    with!(c, f, |inst: &mut Instance<M>| {
-        inst.begin(f, Op::Set)?;
-        // SAFETY: FMI contract on the arrays.
-        let vrs = unsafe { ffi::slice(vr, nvr) }
-            .ok_or_else(|| inst.null_arg(f, "valueReferences", nvr))?;
-        // SAFETY: FMI contract on the arrays.
-        let v = unsafe { ffi::slice(values, n_values) }
-            .ok_or_else(|| inst.null_arg(f, "values", n_values))?;
-        Ok(inst.set(f, family.label, family.accepts, vrs, v))
-    })
-}
+/// The get and set functions of these families, one pair for both versions.
+pub use crate::ffi::{get_values, set_values};
 
 /// Get or set of a type this model has no variables of (Float32, Int8, ..., Binary): the state
 /// machine applies, then only an empty call succeeds.
@@ -520,23 +473,23 @@ macro_rules! __export_fmi3 {
             fn fmi3Terminate(c: *mut c_void) -> c_int => terminate(c);
             fn fmi3Reset(c: *mut c_void) -> c_int => reset(c);
             fn fmi3GetFloat64(c: *mut c_void, vr: *const u32, nvr: usize, v: *mut f64, nv: usize) -> c_int
-                => get(c, &s::FLOAT64, vr, nvr, v, nv);
+                => get_values(c, s::V, &s::FLOAT64, vr, nvr, v, nv);
             fn fmi3GetInt32(c: *mut c_void, vr: *const u32, nvr: usize, v: *mut i32, nv: usize) -> c_int
-                => get(c, &s::INT32, vr, nvr, v, nv);
+                => get_values(c, s::V, &s::INT32, vr, nvr, v, nv);
             fn fmi3GetInt64(c: *mut c_void, vr: *const u32, nvr: usize, v: *mut i64, nv: usize) -> c_int
-                => get(c, &s::INT64, vr, nvr, v, nv);
+                => get_values(c, s::V, &s::INT64, vr, nvr, v, nv);
             fn fmi3GetBoolean(c: *mut c_void, vr: *const u32, nvr: usize, v: *mut u8, nv: usize) -> c_int
-                => get(c, &s::BOOLEAN, vr, nvr, v, nv);
+                => get_values(c, s::V, &s::BOOLEAN, vr, nvr, v, nv);
             fn fmi3GetBinary(c: *mut c_void, vr: *const u32, nvr: usize, _sizes: *mut usize, _v: *mut *const u8, _nv: usize) -> c_int
                 => other_type(c, "fmi3GetBinary", Get, "Binary", vr, nvr);
             fn fmi3SetFloat64(c: *mut c_void, vr: *const u32, nvr: usize, v: *const f64, nv: usize) -> c_int
-                => set(c, &s::FLOAT64, vr, nvr, v, nv);
+                => set_values(c, s::V, &s::FLOAT64, vr, nvr, v, nv);
             fn fmi3SetInt32(c: *mut c_void, vr: *const u32, nvr: usize, v: *const i32, nv: usize) -> c_int
-                => set(c, &s::INT32, vr, nvr, v, nv);
+                => set_values(c, s::V, &s::INT32, vr, nvr, v, nv);
             fn fmi3SetInt64(c: *mut c_void, vr: *const u32, nvr: usize, v: *const i64, nv: usize) -> c_int
-                => set(c, &s::INT64, vr, nvr, v, nv);
+                => set_values(c, s::V, &s::INT64, vr, nvr, v, nv);
             fn fmi3SetBoolean(c: *mut c_void, vr: *const u32, nvr: usize, v: *const u8, nv: usize) -> c_int
-                => set(c, &s::BOOLEAN, vr, nvr, v, nv);
+                => set_values(c, s::V, &s::BOOLEAN, vr, nvr, v, nv);
             fn fmi3SetBinary(c: *mut c_void, vr: *const u32, nvr: usize, _sizes: *const usize, _v: *const *const u8, _nv: usize) -> c_int
                 => other_type(c, "fmi3SetBinary", Set, "Binary", vr, nvr);
             fn fmi3GetNumberOfVariableDependencies(c: *mut c_void, vr: u32, n: *mut usize) -> c_int

@@ -475,15 +475,18 @@ impl Fmu {
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> c_int {
         unsafe {
             match self.version {
-                Version::Fmi2 => fmi2::set::<M>(
+                Version::Fmi2 => fmi2::set_values::<M>(
                     self.c,
+                    fmi2::V,
                     &fmi2::REAL,
                     vrs.as_ptr(),
                     vrs.len(),
                     values.as_ptr(),
+                    vrs.len(),
                 ),
-                Version::Fmi3 => fmi3::set::<M>(
+                Version::Fmi3 => fmi3::set_values::<M>(
                     self.c,
+                    fmi3::V,
                     &fmi3::FLOAT64,
                     vrs.as_ptr(),
                     vrs.len(),
@@ -497,15 +500,18 @@ impl Fmu {
         let mut out = vec![f64::NAN; n];
         let s = unsafe {
             match self.version {
-                Version::Fmi2 => fmi2::get::<M>(
+                Version::Fmi2 => fmi2::get_values::<M>(
                     self.c,
+                    fmi2::V,
                     &fmi2::REAL,
                     vrs.as_ptr(),
                     vrs.len(),
                     out.as_mut_ptr(),
+                    vrs.len(),
                 ),
-                Version::Fmi3 => fmi3::get::<M>(
+                Version::Fmi3 => fmi3::get_values::<M>(
                     self.c,
+                    fmi3::V,
                     &fmi3::FLOAT64,
                     vrs.as_ptr(),
                     vrs.len(),
@@ -519,15 +525,18 @@ impl Fmu {
     fn set_int(&mut self, vrs: &[u32], values: &[i32]) -> c_int {
         unsafe {
             match self.version {
-                Version::Fmi2 => fmi2::set::<M>(
+                Version::Fmi2 => fmi2::set_values::<M>(
                     self.c,
+                    fmi2::V,
                     &fmi2::INTEGER,
                     vrs.as_ptr(),
                     vrs.len(),
                     values.as_ptr(),
+                    vrs.len(),
                 ),
-                Version::Fmi3 => fmi3::set::<M>(
+                Version::Fmi3 => fmi3::set_values::<M>(
                     self.c,
+                    fmi3::V,
                     &fmi3::INT32,
                     vrs.as_ptr(),
                     vrs.len(),
@@ -731,11 +740,27 @@ fn call(f: &mut Fmu, op: Op, member: usize, donor: &[u8]) -> Option<(&'static st
             (Version::Fmi3, Op::Reset, 0) => ("fmi3Reset", f.reset()),
             (Version::Fmi2, Op::Get, 0) => (
                 "fmi2GetReal",
-                fmi2::get::<M>(c, &fmi2::REAL, vr_y.as_ptr(), 1, out.as_mut_ptr()),
+                fmi2::get_values::<M>(
+                    c,
+                    fmi2::V,
+                    &fmi2::REAL,
+                    vr_y.as_ptr(),
+                    1,
+                    out.as_mut_ptr(),
+                    1,
+                ),
             ),
             (Version::Fmi2, Op::Get, 1) => (
                 "fmi2GetInteger",
-                fmi2::get::<M>(c, &fmi2::INTEGER, [N].as_ptr(), 1, iout.as_mut_ptr()),
+                fmi2::get_values::<M>(
+                    c,
+                    fmi2::V,
+                    &fmi2::INTEGER,
+                    [N].as_ptr(),
+                    1,
+                    iout.as_mut_ptr(),
+                    1,
+                ),
             ),
             (Version::Fmi2, Op::Get, 2) => (
                 "fmi2GetBoolean",
@@ -747,15 +772,39 @@ fn call(f: &mut Fmu, op: Op, member: usize, donor: &[u8]) -> Option<(&'static st
             ),
             (Version::Fmi3, Op::Get, 0) => (
                 "fmi3GetFloat64",
-                fmi3::get::<M>(c, &fmi3::FLOAT64, vr_y.as_ptr(), 1, out.as_mut_ptr(), 1),
+                fmi3::get_values::<M>(
+                    c,
+                    fmi3::V,
+                    &fmi3::FLOAT64,
+                    vr_y.as_ptr(),
+                    1,
+                    out.as_mut_ptr(),
+                    1,
+                ),
             ),
             (Version::Fmi3, Op::Get, 1) => (
                 "fmi3GetInt32",
-                fmi3::get::<M>(c, &fmi3::INT32, [N].as_ptr(), 1, iout.as_mut_ptr(), 1),
+                fmi3::get_values::<M>(
+                    c,
+                    fmi3::V,
+                    &fmi3::INT32,
+                    [N].as_ptr(),
+                    1,
+                    iout.as_mut_ptr(),
+                    1,
+                ),
             ),
             (Version::Fmi3, Op::Get, 2) => ("fmi3GetInt64", {
                 let mut x = [0i64];
-                fmi3::get::<M>(c, &fmi3::INT64, [MODE].as_ptr(), 1, x.as_mut_ptr(), 1)
+                fmi3::get_values::<M>(
+                    c,
+                    fmi3::V,
+                    &fmi3::INT64,
+                    [MODE].as_ptr(),
+                    1,
+                    x.as_mut_ptr(),
+                    1,
+                )
             }),
             (Version::Fmi3, Op::Get, 3) => (
                 "fmi3GetBoolean",
@@ -763,11 +812,11 @@ fn call(f: &mut Fmu, op: Op, member: usize, donor: &[u8]) -> Option<(&'static st
             ),
             (Version::Fmi2, Op::Set, 0) => (
                 "fmi2SetReal",
-                fmi2::set::<M>(c, &fmi2::REAL, vr_u.as_ptr(), 1, [1.0].as_ptr()),
+                fmi2::set_values::<M>(c, fmi2::V, &fmi2::REAL, vr_u.as_ptr(), 1, [1.0].as_ptr(), 1),
             ),
             (Version::Fmi2, Op::Set, 1) => (
                 "fmi2SetInteger",
-                fmi2::set::<M>(c, &fmi2::INTEGER, null(), 0, null::<c_int>()),
+                fmi2::set_values::<M>(c, fmi2::V, &fmi2::INTEGER, null(), 0, null::<c_int>(), 0),
             ),
             (Version::Fmi2, Op::Set, 2) => (
                 "fmi2SetBoolean",
@@ -779,15 +828,23 @@ fn call(f: &mut Fmu, op: Op, member: usize, donor: &[u8]) -> Option<(&'static st
             ),
             (Version::Fmi3, Op::Set, 0) => (
                 "fmi3SetFloat64",
-                fmi3::set::<M>(c, &fmi3::FLOAT64, vr_u.as_ptr(), 1, [1.0].as_ptr(), 1),
+                fmi3::set_values::<M>(
+                    c,
+                    fmi3::V,
+                    &fmi3::FLOAT64,
+                    vr_u.as_ptr(),
+                    1,
+                    [1.0].as_ptr(),
+                    1,
+                ),
             ),
             (Version::Fmi3, Op::Set, 1) => (
                 "fmi3SetInt32",
-                fmi3::set::<M>(c, &fmi3::INT32, null(), 0, null::<i32>(), 0),
+                fmi3::set_values::<M>(c, fmi3::V, &fmi3::INT32, null(), 0, null::<i32>(), 0),
             ),
             (Version::Fmi3, Op::Set, 2) => (
                 "fmi3SetInt64",
-                fmi3::set::<M>(c, &fmi3::INT64, null(), 0, null::<i64>(), 0),
+                fmi3::set_values::<M>(c, fmi3::V, &fmi3::INT64, null(), 0, null::<i64>(), 0),
             ),
             (Version::Fmi3, Op::Set, 3) => (
                 "fmi3SetString",
@@ -1059,7 +1116,15 @@ fn null_instance_is_an_error_without_callback() {
     unsafe {
         assert_eq!(fmi2::do_step::<M>(null_mut(), 0.0, 1.0, 1), ERROR);
         assert_eq!(
-            fmi2::get::<M>(null_mut(), &fmi2::REAL, null(), 0, null_mut::<f64>()),
+            fmi2::get_values::<M>(
+                null_mut(),
+                fmi2::V,
+                &fmi2::REAL,
+                null(),
+                0,
+                null_mut::<f64>(),
+                0
+            ),
             ERROR
         );
         assert_eq!(fmi3::reset::<M>(null_mut()), ERROR);
@@ -1185,12 +1250,24 @@ fn argument_checks_name_function_and_variable() {
             (
                 Box::new(move |f| unsafe {
                     match f.version {
-                        Version::Fmi2 => {
-                            fmi2::get::<M>(f.c, &fmi2::REAL, null(), 2, [0.0; 2].as_mut_ptr())
-                        }
-                        Version::Fmi3 => {
-                            fmi3::get::<M>(f.c, &fmi3::FLOAT64, null(), 2, [0.0; 2].as_mut_ptr(), 2)
-                        }
+                        Version::Fmi2 => fmi2::get_values::<M>(
+                            f.c,
+                            fmi2::V,
+                            &fmi2::REAL,
+                            null(),
+                            2,
+                            [0.0; 2].as_mut_ptr(),
+                            2,
+                        ),
+                        Version::Fmi3 => fmi3::get_values::<M>(
+                            f.c,
+                            fmi3::V,
+                            &fmi3::FLOAT64,
+                            null(),
+                            2,
+                            [0.0; 2].as_mut_ptr(),
+                            2,
+                        ),
                     }
                 }),
                 format!(
@@ -1205,11 +1282,18 @@ fn argument_checks_name_function_and_variable() {
             (
                 Box::new(move |f| unsafe {
                     match f.version {
-                        Version::Fmi2 => {
-                            fmi2::get::<M>(f.c, &fmi2::REAL, [Y].as_ptr(), 1, null_mut::<f64>())
-                        }
-                        Version::Fmi3 => fmi3::get::<M>(
+                        Version::Fmi2 => fmi2::get_values::<M>(
                             f.c,
+                            fmi2::V,
+                            &fmi2::REAL,
+                            [Y].as_ptr(),
+                            1,
+                            null_mut::<f64>(),
+                            1,
+                        ),
+                        Version::Fmi3 => fmi3::get_values::<M>(
+                            f.c,
+                            fmi3::V,
                             &fmi3::FLOAT64,
                             [Y].as_ptr(),
                             1,
