@@ -2,20 +2,20 @@
 //! loads them, and stepped at random communication steps with a changing hip load: every output
 //! at every communication point equals the physics core's, fed the same steps and loads.
 //!
-//! The FMUs come from `cargo xtask fmu` (target/fmu/<version>/EjectionSeat.fmu, or the folder of
-//! $VISCOELASTIC_SPINE_FMU2/3 that `cargo xtask test` sets). Without them a bare `cargo test`
-//! says so and returns; with VISCOELASTIC_SPINE_REQUIRE_FMUS set (xtask) a missing FMU fails.
+//! The FMUs come from `cargo xtask fmu`; without them the tests say so and return (see
+//! `fmus/common/host.rs`, the helpers these host tests share).
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-
-use std::path::PathBuf;
 
 use ejection_seat::seat::{Seat, SeatParams};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation as _, Common as _};
 use fmi::fmi3::import::Fmi3Import;
-use fmi::fmi3::{CoSimulation as _, Common as _, Fmi3Model as _, GetSet as _};
-use fmi::traits::FmiImport;
+use fmi::fmi3::{Common as _, Fmi3Model as _, GetSet as _};
+
+#[path = "../../common/host.rs"]
+mod host;
+use host::{do_step3, fmu, vr2, vr3, Lcg};
 
 const REALS: [&str; 13] = [
     "hipAcceleration",
@@ -52,53 +52,14 @@ fn expected(seat: &Seat) -> [f64; 13] {
     ]
 }
 
-fn fmu(version: &str) -> Option<PathBuf> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let spine_env = match version {
-        "2.0" => "VISCOELASTIC_SPINE_FMU2",
-        _ => "VISCOELASTIC_SPINE_FMU3",
-    };
-    let dir = match std::env::var_os(spine_env) {
-        Some(spine) => PathBuf::from(spine).parent().unwrap().to_path_buf(),
-        None => match std::env::var_os("CARGO_TARGET_DIR") {
-            Some(t) if PathBuf::from(&t).is_absolute() => PathBuf::from(t),
-            Some(t) => root.join(t),
-            None => root.join("target"),
-        }
-        .join("fmu")
-        .join(version),
-    };
-    let path = dir.join("EjectionSeat.fmu");
-    if path.is_file() {
-        return Some(path);
-    }
-    if std::env::var_os("VISCOELASTIC_SPINE_REQUIRE_FMUS").is_some() {
-        panic!(
-            "{} does not exist (cargo xtask fmu builds it)",
-            path.display()
-        );
-    }
-    eprintln!(
-        "SKIPPED: {} does not exist; run `cargo xtask fmu` first",
-        path.display()
-    );
-    None
-}
-
 /// Random communication steps and a hip load that changes at every point.
 fn schedule() -> Vec<(f64, f64)> {
-    let mut state = 5u64;
-    let mut next = || {
-        state = state
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = Lcg::new(5);
     let mut t = 0.0;
     let mut out = Vec::new();
     while t < 0.5 {
-        let h = 1e-5 + 4e-3 * next();
-        let load = if t > 0.03 { 6000.0 * next() } else { 0.0 };
+        let h = 1e-5 + 4e-3 * rng.next();
+        let load = if t > 0.03 { 6000.0 * rng.next() } else { 0.0 };
         out.push((h, load));
         t += h;
     }
@@ -119,15 +80,11 @@ fn check(step: usize, got: &[f64], phase: i64, seat: &Seat) {
 
 #[test]
 fn fmi2_fmu_steps_as_the_core() {
-    let Some(path) = fmu("2.0") else { return };
-    let import: Fmi2Import = fmi::import::from_path(&path).unwrap();
-    let vr = |name: &str| {
-        import
-            .model_description()
-            .model_variable_by_name(name)
-            .unwrap()
-            .value_reference
+    let Some(path) = fmu("2.0", "EjectionSeat") else {
+        return;
     };
+    let import: Fmi2Import = fmi::import::from_path(&path).unwrap();
+    let vr = |name: &str| vr2(&import, name);
     let vrs: Vec<u32> = REALS.iter().map(|n| vr(n)).collect();
     let (hip, phase_vr) = (vr("hipForce"), vr("phase"));
     let mut inst = import.instantiate_cs("seat2", false, false).unwrap();
@@ -154,17 +111,11 @@ fn fmi2_fmu_steps_as_the_core() {
 
 #[test]
 fn fmi3_fmu_steps_as_the_core() {
-    let Some(path) = fmu("3.0") else { return };
-    let import: Fmi3Import = fmi::import::from_path(&path).unwrap();
-    let vr = |name: &str| {
-        import
-            .model_description()
-            .model_variables
-            .iter_abstract()
-            .find(|v| v.name() == name)
-            .unwrap_or_else(|| panic!("no variable {name}"))
-            .value_reference()
+    let Some(path) = fmu("3.0", "EjectionSeat") else {
+        return;
     };
+    let import: Fmi3Import = fmi::import::from_path(&path).unwrap();
+    let vr = |name: &str| vr3(&import, name);
     let vrs: Vec<u32> = REALS.iter().map(|n| vr(n)).collect();
     let (hip, phase_vr) = (vr("hipForce"), vr("phase"));
     let mut inst = import
@@ -176,18 +127,8 @@ fn fmi3_fmu_steps_as_the_core() {
     let mut t = 0.0;
     for (k, (h, load)) in schedule().into_iter().enumerate() {
         inst.set_float64(&[hip], &[load]).unwrap();
-        let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
-        inst.do_step(
-            t,
-            h,
-            true,
-            &mut event,
-            &mut terminate,
-            &mut early,
-            &mut last,
-        )
-        .unwrap();
-        assert!(!terminate && !early);
+        let flags = do_step3(&mut inst, t, h).unwrap();
+        assert!(!flags.terminate && !flags.early_return);
         seat.advance(h, load).unwrap();
         t += h;
         let mut got = vec![0.0; vrs.len()];

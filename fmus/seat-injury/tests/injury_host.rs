@@ -8,21 +8,22 @@
 //! - misuse: a step before initialization, a fixed parameter set after it, out-of-range and
 //!   non-finite values, an unknown value reference: refused, with the values kept.
 //!
-//! The FMUs come from `cargo xtask fmu` (target/fmu/<version>/SeatInjuryCriteria.fmu, or the
-//! folder of $VISCOELASTIC_SPINE_FMU2/3 that `cargo xtask test` sets). Without them a bare `cargo
-//! test` says so and returns; with VISCOELASTIC_SPINE_REQUIRE_FMUS set (xtask) a missing FMU fails.
+//! The FMUs come from `cargo xtask fmu`; without them the tests say so and return (see
+//! `fmus/common/host.rs`, the helpers these host tests share).
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-
-use std::path::PathBuf;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation as _, Common as _};
 use fmi::fmi3::import::Fmi3Import;
-use fmi::fmi3::{CoSimulation as _, Common as _, Fmi3Model as _, GetSet as _};
-use fmi::traits::{FmiImport, FmiStatus as _};
+use fmi::fmi3::{Common as _, Fmi3Model as _, GetSet as _};
+use fmi::traits::FmiStatus as _;
 use seat_injury::criteria::Criteria;
 use seat_injury::response::G;
+
+#[path = "../../common/host.rs"]
+mod host;
+use host::{do_step3, fmu, vr2, vr3, Lcg};
 
 const OUTPUTS: [&str; 12] = [
     "DRx",
@@ -57,52 +58,13 @@ fn expected(c: &Criteria) -> [f64; 12] {
     ]
 }
 
-fn fmu(version: &str, id: &str) -> Option<PathBuf> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let spine_env = match version {
-        "2.0" => "VISCOELASTIC_SPINE_FMU2",
-        _ => "VISCOELASTIC_SPINE_FMU3",
-    };
-    let dir = match std::env::var_os(spine_env) {
-        Some(spine) => PathBuf::from(spine).parent().unwrap().to_path_buf(),
-        None => match std::env::var_os("CARGO_TARGET_DIR") {
-            Some(t) if PathBuf::from(&t).is_absolute() => PathBuf::from(t),
-            Some(t) => root.join(t),
-            None => root.join("target"),
-        }
-        .join("fmu")
-        .join(version),
-    };
-    let path = dir.join(format!("{id}.fmu"));
-    if path.is_file() {
-        return Some(path);
-    }
-    if std::env::var_os("VISCOELASTIC_SPINE_REQUIRE_FMUS").is_some() {
-        panic!(
-            "{} does not exist (cargo xtask fmu builds it)",
-            path.display()
-        );
-    }
-    eprintln!(
-        "SKIPPED: {} does not exist; run `cargo xtask fmu` first",
-        path.display()
-    );
-    None
-}
-
 /// Random communication steps from 10 us to 20 ms, past the first maximum of the z axis.
 fn steps(seed: u64) -> Vec<f64> {
-    let mut state = seed;
-    let mut next = || {
-        state = state
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = Lcg::new(seed);
     let mut out = Vec::new();
     let mut t = 0.0;
     while t < 0.25 {
-        let h = 1e-5 + 2e-2 * next();
+        let h = 1e-5 + 2e-2 * rng.next();
         out.push(h);
         t += h;
     }
@@ -112,24 +74,6 @@ fn steps(seed: u64) -> Vec<f64> {
 fn closed_form_z() -> f64 {
     let zeta: f64 = 0.224;
     10.0 * (1.0 + (-zeta * std::f64::consts::PI / (1.0 - zeta * zeta).sqrt()).exp())
-}
-
-fn vr2(import: &Fmi2Import, name: &str) -> u32 {
-    import
-        .model_description()
-        .model_variable_by_name(name)
-        .unwrap_or_else(|_| panic!("no variable {name}"))
-        .value_reference
-}
-
-fn vr3(import: &Fmi3Import, name: &str) -> u32 {
-    import
-        .model_description()
-        .model_variables
-        .iter_abstract()
-        .find(|v| v.name() == name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
-        .value_reference()
 }
 
 #[test]
@@ -213,28 +157,8 @@ fn fmi3_10g_step_is_the_closed_form_the_spine_dri_and_the_core() {
     for (k, h) in steps(4).into_iter().enumerate() {
         inst.set_float64(&[input], &[10.0 * G]).unwrap();
         spine.set_float64(&[base], &[10.0 * G]).unwrap();
-        let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
-        inst.do_step(
-            t,
-            h,
-            true,
-            &mut event,
-            &mut terminate,
-            &mut early,
-            &mut last,
-        )
-        .unwrap();
-        spine
-            .do_step(
-                t,
-                h,
-                true,
-                &mut event,
-                &mut terminate,
-                &mut early,
-                &mut last,
-            )
-            .unwrap();
+        do_step3(&mut inst, t, h).unwrap();
+        do_step3(&mut spine, t, h).unwrap();
         core.advance([0.0, 0.0, 10.0 * G], [0.0; 3], h).unwrap();
         t += h;
         let mut got = vec![0.0; vrs.len()];
@@ -380,19 +304,8 @@ fn fmi3_misuse_is_refused() {
             .instantiate_cs("misuse3", false, false, false, false, &[])
             .unwrap()
     };
-    let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
     let mut i = new();
-    assert!(i
-        .do_step(
-            0.0,
-            1e-3,
-            true,
-            &mut event,
-            &mut terminate,
-            &mut early,
-            &mut last
-        )
-        .is_err());
+    assert!(do_step3(&mut i, 0.0, 1e-3).is_err());
     for (vr, value) in [(zeta, 1.2), (limit, -9.0), (limit, 0.0)] {
         let mut i = new();
         i.enter_initialization_mode(None, 0.0, None).unwrap();
