@@ -50,6 +50,7 @@ pub mod ffi;
 pub mod fmi2;
 pub mod fmi3;
 mod instance;
+pub mod kit;
 pub mod registry;
 pub mod table;
 

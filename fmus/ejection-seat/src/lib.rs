@@ -13,6 +13,7 @@
 
 pub mod seat;
 
+use fmu_shell::kit::{decode_numbers, encode_numbers, one, put};
 use fmu_shell::{Model, ModelInfo, StepFailure};
 use seat::{Seat, SeatParams, StepError};
 
@@ -49,23 +50,6 @@ pub fn start_params() -> SeatParams {
 pub struct SeatModel {
     seat: Seat,
     hip_force: f64,
-}
-
-fn one(values: &[f64]) -> Result<f64, String> {
-    match values {
-        [v] => Ok(*v),
-        _ => Err(format!("expected 1 value, got {}", values.len())),
-    }
-}
-
-fn put<T>(out: &mut [T], v: T) -> Result<(), String> {
-    match out {
-        [o] => {
-            *o = v;
-            Ok(())
-        }
-        _ => Err(format!("expected room for 1 value, got {}", out.len())),
-    }
 }
 
 impl SeatModel {
@@ -181,36 +165,13 @@ impl Model for SeatModel {
     }
 
     fn encode_state(&self, out: &mut Vec<u8>) {
-        out.push(STATE_VERSION);
-        for x in self.seat.to_array() {
-            out.extend_from_slice(&x.to_le_bytes());
-        }
-        out.extend_from_slice(&self.hip_force.to_le_bytes());
+        let numbers = self.seat.to_array().into_iter().chain([self.hip_force]);
+        encode_numbers(out, STATE_VERSION, numbers);
     }
 
     fn decode_state(&mut self, bytes: &[u8]) -> Result<(), String> {
         const N: usize = Seat::ARRAY_LEN + 1;
-        let [version, rest @ ..] = bytes else {
-            return Err("seat state is empty".into());
-        };
-        if *version != STATE_VERSION {
-            return Err(format!(
-                "seat state has layout version {version}, this FMU reads {STATE_VERSION}"
-            ));
-        }
-        if rest.len() != 8 * N {
-            return Err(format!(
-                "seat state has {} bytes after the version, expected {}",
-                rest.len(),
-                8 * N
-            ));
-        }
-        let mut x = [0.0; N];
-        for (v, chunk) in x.iter_mut().zip(rest.chunks_exact(8)) {
-            let mut b = [0u8; 8];
-            b.copy_from_slice(chunk);
-            *v = f64::from_le_bytes(b);
-        }
+        let x: [f64; N] = decode_numbers(bytes, STATE_VERSION, "seat state")?;
         let mut a = [0.0; Seat::ARRAY_LEN];
         a.copy_from_slice(&x[..Seat::ARRAY_LEN]);
         let seat = Seat::from_array(&a)?;
