@@ -1,6 +1,10 @@
 //! Helpers for [`Model`](crate::Model) implementations and the physics cores behind them, free of
 //! FMI types: one value in and out of the instance's slices, the state bytes of a core that keeps
-//! its state as `f64`s.
+//! its state as `f64`s, and the error of a step that could not be taken.
+
+use std::fmt;
+
+use crate::StepFailure;
 
 /// The one value of a scalar variable that the instance passes to a setter.
 pub fn one(values: &[f64]) -> Result<f64, String> {
@@ -62,6 +66,37 @@ pub fn decode_numbers<const N: usize>(
     Ok(x)
 }
 
+/// A step that a physics core could not take; the core is unchanged.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepError {
+    InvalidStep(String),
+    InvalidInput(String),
+    NonFinite(String),
+}
+
+impl fmt::Display for StepError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StepError::InvalidStep(m) | StepError::InvalidInput(m) | StepError::NonFinite(m) => {
+                f.write_str(m)
+            }
+        }
+    }
+}
+
+impl std::error::Error for StepError {}
+
+/// A non-finite solution is Discard (the host may retry shorter); a step or an input the core
+/// refuses is Error.
+impl From<StepError> for StepFailure {
+    fn from(e: StepError) -> StepFailure {
+        match e {
+            StepError::NonFinite(m) => StepFailure::Discard(m),
+            StepError::InvalidStep(m) | StepError::InvalidInput(m) => StepFailure::Error(m),
+        }
+    }
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
@@ -93,6 +128,23 @@ mod tests {
         assert_eq!(
             put(&mut out, 1),
             Err("expected room for 1 value, got 2".into())
+        );
+    }
+
+    #[test]
+    fn non_finite_is_discard_the_rest_error() {
+        let f = |e: StepError| StepFailure::from(e);
+        assert_eq!(
+            f(StepError::NonFinite("a".into())),
+            StepFailure::Discard("a".into())
+        );
+        assert_eq!(
+            f(StepError::InvalidStep("b".into())),
+            StepFailure::Error("b".into())
+        );
+        assert_eq!(
+            f(StepError::InvalidInput("c".into())),
+            StepFailure::Error("c".into())
         );
     }
 }

@@ -211,22 +211,7 @@ impl Phase {
 }
 
 /// A step that could not be taken; the seat is unchanged.
-#[derive(Clone, Debug, PartialEq)]
-pub enum StepError {
-    InvalidStep(String),
-    InvalidInput(String),
-    NonFinite(String),
-}
-
-impl fmt::Display for StepError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            StepError::InvalidStep(m) | StepError::InvalidInput(m) | StepError::NonFinite(m) => {
-                f.write_str(m)
-            }
-        }
-    }
-}
+pub use fmu_shell::kit::StepError;
 
 /// Positions and velocities from rest: `[x_s, x_s', x_p, x_p']`.
 type State = [f64; 4];

@@ -136,23 +136,8 @@ impl Params {
     }
 }
 
-/// A step that could not be taken; the criteria are unchanged.
-#[derive(Clone, Debug, PartialEq)]
-pub enum StepError {
-    InvalidStep(String),
-    InvalidInput(String),
-    NonFinite(String),
-}
-
-impl fmt::Display for StepError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            StepError::InvalidStep(m) | StepError::InvalidInput(m) | StepError::NonFinite(m) => {
-                f.write_str(m)
-            }
-        }
-    }
-}
+/// A step that could not be taken; the criteria are is unchanged.
+pub use fmu_shell::kit::StepError;
 
 /// The three axes from rest, their running extremes and the running peak of beta.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -16,7 +16,7 @@
 pub mod criteria;
 pub mod response;
 
-use criteria::{Criteria, Params, StepError};
+use criteria::{Criteria, Params};
 use fmu_shell::kit::{decode_numbers, encode_numbers, one, put};
 use fmu_shell::{Model, ModelInfo, StepFailure};
 
@@ -204,11 +204,7 @@ impl Model for InjuryModel {
 
     fn step(&mut self, h: f64) -> Result<(), StepFailure> {
         self.criteria
-            .advance(self.input, self.input_derivative, h)
-            .map_err(|e| match e {
-                StepError::NonFinite(m) => StepFailure::Discard(m),
-                StepError::InvalidStep(m) | StepError::InvalidInput(m) => StepFailure::Error(m),
-            })?;
+            .advance(self.input, self.input_derivative, h)?;
         // Without a new set the input goes on along its line.
         for i in 0..3 {
             self.input[i] += self.input_derivative[i] * h;
