@@ -228,33 +228,50 @@ fn field_equations_hold_in_the_time_domain() {
     }
 }
 
-#[test]
-fn maxwell_limit_is_the_telegraph_series_of_exact_rs() {
-    let m = Sls::paper_maxwell();
-    let (rho, e, mu, l) = (m.rho, m.e, 1.0 / m.eta, m.length);
+/// The exact solution of a limit case, for the input `g` at time `t`.
+type Exact<'a> = &'a dyn Fn(&PiecewiseLinear, f64) -> f64;
+
+/// The worst relative difference (head acceleration, stress at x = 0.25 m, compression) of
+/// both inversions, the reflection expansion and the Fourier series, from the exact solutions
+/// of a limit case, over every input and 60 times to 0.3 s.
+fn worst_against(m: &Sls, acc: Exact, stress_at_quarter: Exact, comp: Exact) -> [f64; 3] {
+    let l = m.length;
     let mut worst = [0.0_f64; 3];
     for (_, g) in inputs() {
-        let sc = scales(&m, &g);
-        let fa = FourierInversion::new(&m, &g, Field::Acceleration, l, 0.3);
-        let fs = FourierInversion::new(&m, &g, Field::Stress, 0.25, 0.3);
-        let fu = FourierInversion::new(&m, &g, Field::Compression, l, 0.3);
-        for t in times(&m, &g, l, 0.3, 60) {
-            let ex = maxwell_head_acceleration(&g, rho, e, mu, l, t);
-            for v in [head_acceleration(&m, &g, t, Method::Reflection), fa.eval(t)] {
+        let sc = scales(m, &g);
+        let fa = FourierInversion::new(m, &g, Field::Acceleration, l, 0.3);
+        let fs = FourierInversion::new(m, &g, Field::Stress, 0.25, 0.3);
+        let fu = FourierInversion::new(m, &g, Field::Compression, l, 0.3);
+        for t in times(m, &g, l, 0.3, 60) {
+            let ex = acc(&g, t);
+            for v in [head_acceleration(m, &g, t, Method::Reflection), fa.eval(t)] {
                 worst[0] = worst[0].max((v - ex).abs() / sc.acc);
             }
-            let ex = maxwell_compression(&g, rho, e, mu, l, t);
-            for v in [compression(&m, &g, t, Method::Reflection), fu.eval(t)] {
+            let ex = comp(&g, t);
+            for v in [compression(m, &g, t, Method::Reflection), fu.eval(t)] {
                 worst[2] = worst[2].max((v - ex).abs() / sc.comp);
             }
         }
-        for t in times(&m, &g, 0.25, 0.3, 60) {
-            let ex = maxwell_stress(&g, rho, e, mu, l, 0.25, t);
-            for v in [stress(&m, &g, 0.25, t, Method::Reflection), fs.eval(t)] {
+        for t in times(m, &g, 0.25, 0.3, 60) {
+            let ex = stress_at_quarter(&g, t);
+            for v in [stress(m, &g, 0.25, t, Method::Reflection), fs.eval(t)] {
                 worst[1] = worst[1].max((v - ex).abs() / sc.stress);
             }
         }
     }
+    worst
+}
+
+#[test]
+fn maxwell_limit_is_the_telegraph_series_of_exact_rs() {
+    let m = Sls::paper_maxwell();
+    let (rho, e, mu, l) = (m.rho, m.e, 1.0 / m.eta, m.length);
+    let worst = worst_against(
+        &m,
+        &|g, t| maxwell_head_acceleration(g, rho, e, mu, l, t),
+        &|g, t| maxwell_stress(g, rho, e, mu, l, 0.25, t),
+        &|g, t| maxwell_compression(g, rho, e, mu, l, t),
+    );
     println!(
         "Maxwell limit, worst relative (a, sigma, compression): {:.1e} {:.1e} {:.1e}",
         worst[0], worst[1], worst[2]
@@ -266,29 +283,12 @@ fn maxwell_limit_is_the_telegraph_series_of_exact_rs() {
 fn elastic_limit_is_the_dalembert_sum() {
     let m = Sls::paper().with_e_inf(Sls::paper().e);
     let (rho, l, c) = (m.rho, m.length, m.wave_speed());
-    let mut worst = [0.0_f64; 3];
-    for (_, g) in inputs() {
-        let sc = scales(&m, &g);
-        let fa = FourierInversion::new(&m, &g, Field::Acceleration, l, 0.3);
-        let fs = FourierInversion::new(&m, &g, Field::Stress, 0.25, 0.3);
-        let fu = FourierInversion::new(&m, &g, Field::Compression, l, 0.3);
-        for t in times(&m, &g, l, 0.3, 60) {
-            let ex = elastic_acceleration(&g, l, c, l, t);
-            for v in [head_acceleration(&m, &g, t, Method::Reflection), fa.eval(t)] {
-                worst[0] = worst[0].max((v - ex).abs() / sc.acc);
-            }
-            let ex = elastic_compression(&g, l, c, t);
-            for v in [compression(&m, &g, t, Method::Reflection), fu.eval(t)] {
-                worst[2] = worst[2].max((v - ex).abs() / sc.comp);
-            }
-        }
-        for t in times(&m, &g, 0.25, 0.3, 60) {
-            let ex = elastic_stress(&g, rho, l, c, 0.25, t);
-            for v in [stress(&m, &g, 0.25, t, Method::Reflection), fs.eval(t)] {
-                worst[1] = worst[1].max((v - ex).abs() / sc.stress);
-            }
-        }
-    }
+    let worst = worst_against(
+        &m,
+        &|g, t| elastic_acceleration(g, l, c, l, t),
+        &|g, t| elastic_stress(g, rho, l, c, 0.25, t),
+        &|g, t| elastic_compression(g, l, c, t),
+    );
     println!(
         "elastic limit, worst relative (a, sigma, compression): {:.1e} {:.1e} {:.1e}",
         worst[0], worst[1], worst[2]
