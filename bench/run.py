@@ -40,12 +40,23 @@ def log(msg):
     print(f"[bench {time.strftime('%H:%M:%S')}] {msg}", flush=True)
 
 
-def cargo(args, env=None, capture=False):
+def cargo(args, env=None, capture=False, show=True):
+    """Runs cargo in the repository; with `capture`, also returns its standard output, which
+    (with `show`) is shown line by line as it comes: a benchmark's table is its progress."""
     cmd = ["cargo", *args]
     log("$ " + " ".join(cmd))
-    r = subprocess.run(cmd, cwd=ROOT, env=env, check=True, text=True,
-                       stdout=subprocess.PIPE if capture else None)
-    return r.stdout
+    if not capture:
+        subprocess.run(cmd, cwd=ROOT, env=env, check=True)
+        return None
+    lines = []
+    with subprocess.Popen(cmd, cwd=ROOT, env=env, text=True, stdout=subprocess.PIPE) as p:
+        for line in p.stdout:
+            lines.append(line)
+            if show:
+                print(f"    {line}", end="", flush=True)
+    if p.returncode:
+        raise subprocess.CalledProcessError(p.returncode, cmd)
+    return "".join(lines)
 
 
 def parse_rod(text):
@@ -100,28 +111,21 @@ def machine():
     )
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="small sizes, few repetitions")
-    ap.add_argument("--cap", type=float, default=None,
-                    help="CPU seconds per method-of-lines sweep (default 180, quick 15); the "
-                         "wall-time cap is twice that")
-    ap.add_argument("--docs", action="store_true", help="also write docs/benchmarks.md")
-    ap.add_argument("--skip-cargo", action="store_true",
-                    help="reuse target/bench/{rod.txt,fmi_host.json,exact_ramp.csv}")
-    ap.add_argument("--skip-sweep", action="store_true", help="no Dask sweep")
-    ap.add_argument("--out", type=Path, default=fmus.TARGET / "bench",
-                    help="where the report goes (default target/bench)")
-    args = ap.parse_args(argv)
-    OUT = args.out.resolve()
-    quick = args.quick
-    cap = args.cap if args.cap is not None else (15.0 if quick else 180.0)
-    OUT.mkdir(parents=True, exist_ok=True)
-    started = time.time()
-    results = dict(quick=quick, cap=cap, machine_before=machine())
-    commands = [f"{Path(sys.executable).name} bench/run.py " + " ".join(argv or sys.argv[1:])]
+class Stages:
+    """Numbered progress lines: which part of the run this is and how long the run has taken."""
 
-    # FMUs.
+    def __init__(self, total):
+        self.total, self.done, self.begin = total, 0, time.time()
+
+    def next(self, what):
+        self.done += 1
+        minutes = (time.time() - self.begin) / 60
+        log(f"({self.done}/{self.total}, {minutes:.1f} min so far) {what}")
+
+
+def find_fmus():
+    """The packaged spine and no-op FMUs (packaged by `cargo xtask fmu` when missing) and the
+    PythonFMU peer."""
     try:
         spine = {v: fmus.spine(v) for v in ("2.0", "3.0")}
         noop = fmus.noop()
@@ -131,65 +135,61 @@ def main(argv=None):
         noop = fmus.noop()
     numpy_fmu = fmus.pythonfmu_spine()
     log(f"FMUs: {spine} {noop} {numpy_fmu}")
-    ref_csv = OUT / "exact_ramp.csv"
-    rod_txt = OUT / "rod.txt"
-    host_json = OUT / "fmi_host.json"
-    quick_flag = ["--", "--quick"] if quick else []
-    if not args.skip_cargo:
-        ref = cargo(["run", "--quiet", "--release", "--example", "exact_reference"], capture=True)
-        ref_csv.write_text(ref)
-        rod_txt.write_text(cargo(["bench", "--bench", "rod", *quick_flag], capture=True))
-        env = dict(os.environ,
-                   BENCH_SPINE_FMU2=str(spine["2.0"]), BENCH_SPINE_FMU3=str(spine["3.0"]),
-                   BENCH_NOOP_FMU2=str(noop["2.0"]), BENCH_NOOP_FMU3=str(noop["3.0"]))
-        try:
-            # The compiled host embeds this interpreter for the PythonFMU peer.
-            env.update(BENCH_NUMPY_FMU2=str(numpy_fmu), BENCH_LIBPYTHON=str(fmus.libpython()),
-                       PYTHONPATH=os.pathsep.join(p for p in sys.path if "site-packages" in p))
-        except FileNotFoundError as e:
-            log(f"no PythonFMU peer in the compiled host loop: {e}")
-        host_args = ["--json", str(host_json)] + (["--quick"] if quick else [])
-        cargo(["bench", "--bench", "fmi_host", "--", *host_args], env=env)
-    commands += ["cargo run --release --example exact_reference > target/bench/exact_ramp.csv",
-                 "cargo bench --bench rod" + (" -- --quick" if quick else ""),
-                 "cargo bench --bench fmi_host -- " + " ".join(
-                     ["--json", "target/bench/fmi_host.json"] + (["--quick"] if quick else []))]
-    results["rod"] = parse_rod(rod_txt.read_text())
-    results["reference_loops"] = parse_reference(rod_txt.read_text())
-    results["host"] = json.loads(host_json.read_text())
-    times, exact = measure.load_reference(ref_csv)
-    results["reference_points"] = len(times)
+    return spine, noop, numpy_fmu
 
-    # Same answer first.
-    unz = OUT / "unzipped"
+
+def run_cargo_benches(out, quick, spine, noop, numpy_fmu, stages):
+    """The exact reference, `cargo bench --bench rod` and `--bench fmi_host`, into `out`."""
+    quick_flag = ["--", "--quick"] if quick else []
+    stages.next("the exact reference (examples/exact_reference)")
+    ref = cargo(["run", "--quiet", "--release", "--example", "exact_reference"], capture=True,
+                show=False)
+    (out / "exact_ramp.csv").write_text(ref)
+    stages.next("core throughput (cargo bench --bench rod)")
+    (out / "rod.txt").write_text(cargo(["bench", "--bench", "rod", *quick_flag], capture=True))
+    env = dict(os.environ,
+               BENCH_SPINE_FMU2=str(spine["2.0"]), BENCH_SPINE_FMU3=str(spine["3.0"]),
+               BENCH_NOOP_FMU2=str(noop["2.0"]), BENCH_NOOP_FMU3=str(noop["3.0"]))
+    try:
+        # The compiled host embeds this interpreter for the PythonFMU peer.
+        env.update(BENCH_NUMPY_FMU2=str(numpy_fmu), BENCH_LIBPYTHON=str(fmus.libpython()),
+                   PYTHONPATH=os.pathsep.join(p for p in sys.path if "site-packages" in p))
+    except FileNotFoundError as e:
+        log(f"no PythonFMU peer in the compiled host loop: {e}")
+    host_args = ["--json", str(out / "fmi_host.json")] + (["--quick"] if quick else [])
+    stages.next("compiled host loop (cargo bench --bench fmi_host)")
+    cargo(["bench", "--bench", "fmi_host", "--", *host_args], env=env)
+
+
+def extract_fmus(out, spine, noop, numpy_fmu):
+    unz = out / "unzipped"
     if unz.exists():
         shutil.rmtree(unz)
-    dirs = {
+    return {
         "spine FMI 2.0": measure.extract(spine["2.0"], unz),
         "no-op FMI 2.0": measure.extract(noop["2.0"], unz),
         "spine FMI 3.0": measure.extract(spine["3.0"], unz),
         "no-op FMI 3.0": measure.extract(noop["3.0"], unz),
         "PythonFMU numpy FMI 2.0": measure.extract(numpy_fmu, unz),
     }
-    log("checking that every peer gives the FMU's answer")
-    results["checks"] = measure.check_same_answers(dirs["spine FMI 2.0"],
-                                                   dirs["PythonFMU numpy FMI 2.0"], times, exact)
-    log(f"checks: {results['checks']}")
 
-    # Costs.
-    log("numpy method of characteristics: CPU per internal step")
+
+def measure_costs(results, dirs, quick, stages):
+    """Per-step costs: numpy against the FMU, and fmpy's loop and simulate_fmu against the no-op."""
+    stages.next("numpy method of characteristics: CPU per internal step")
     results["numpy_step"] = {str(n): measure.numpy_step_cost(n, steps=300 if quick else 2000,
                                                              reps=3 if quick else 7)
                              for n in (10, 100, 1000)}
     r, a, b = measure.numpy_vs_fmu_step(dirs["spine FMI 2.0"], reps=7 if quick else 31)
     results["numpy_vs_fmu_step"] = dict(ratio=r, numpy_seconds=a, fmu_seconds=b)
-    log("fmpy: per-step cost of the spine, the no-op FMU and the PythonFMU peer")
+    stages.next("fmpy: per-step cost of the spine, the no-op FMU and the PythonFMU peer")
     pairs = [(f"spine FMI {v}", f"no-op FMI {v}") for v in ("2.0", "3.0")]
     results["fmpy_loop"], results["fmpy_loop_ratio"] = measure.fmpy_overhead(
         dirs, steps=300, reps=11 if quick else 1001, numpy_steps=30, pairs=pairs)
     # A thousand repetitions (about 10 s): with a hundred, the paired ratio still moved by
-    # +-0.015 between runs; now by about +-0.01.
+    # +-0.015 between runs, with a thousand by about +-0.01.
     results["fmpy_loop_reps"] = 11 if quick else 1001
+    stages.next("fmpy: simulate_fmu of the spine and the no-op FMU")
     sim = measure.fmpy_simulate_overhead(
         {k: dirs[k] for k in ("spine FMI 2.0", "no-op FMI 2.0", "spine FMI 3.0",
                               "no-op FMI 3.0")},
@@ -204,50 +204,109 @@ def main(argv=None):
     from fmpy import read_model_description
     results["fmpy_variables"] = {k: len(read_model_description(dirs[k]).modelVariables)
                                  for k in ("spine FMI 2.0", "no-op FMI 2.0")}
+
+
+def measure_accuracy(results, dirs, times, exact, quick, cap, stages):
+    """Accuracy per cost: numpy, the FMU through fmpy, the method of lines (BDF, LSODA)."""
     ns = [25, 50, 100] if quick else [25, 50, 100, 200, 400, 800, 1600, 3200]
-    log("numpy: accuracy per cost")
+    stages.next("numpy: accuracy per cost")
     results["acc_numpy"] = measure.accuracy_numpy(times, exact, ns, reps=1 if quick else 3,
                                                   cap=cap)
-    log("spine FMU through fmpy: accuracy per cost")
+    stages.next("spine FMU through fmpy: accuracy per cost")
     results["acc_fmpy"] = measure.accuracy_fmpy(dirs["spine FMI 2.0"], times, exact, ns,
                                                 reps=1 if quick else 5)
     mol_ns = [25 * 2 ** k for k in range(16)]
     for method in ("BDF", "LSODA"):
-        log(f"method of lines, {method}: accuracy per cost (cap {cap:.0f} s CPU)")
+        stages.next(f"method of lines, {method}: accuracy per cost (cap {cap:.0f} s CPU)")
         rows, capped = measure.accuracy_mol(times, exact, mol_ns, method, cap=cap)
         results[f"acc_mol_{method}"] = dict(rows=rows, capped=capped)
         log(f"  {rows[-1]}")
 
-    if not args.skip_sweep:
-        log("Dask sweep on 1 and 2 workers (examples/sweep.py)")
-        sweep_args = [sys.executable, str(ROOT / "examples" / "sweep.py"), "--no-progress"]
-        if quick:
-            sweep_args.append("--quick")
-        commands.append(" ".join(["python", "examples/sweep.py", *sweep_args[2:]]))
-        results["sweep"] = dict(error="examples/sweep.py did not finish")
-        try:
-            subprocess.run(sweep_args, cwd=ROOT, check=True, env=dict(
-                os.environ, VISCOELASTIC_SPINE_FMU2=str(spine["2.0"]),
-                VISCOELASTIC_SPINE_FMU3=str(spine["3.0"])))
-            sj = fmus.TARGET / "examples" / "sweep" / "sweep.json"
-            results["sweep"] = json.loads(sj.read_text())
-        except (subprocess.CalledProcessError, FileNotFoundError, json.JSONDecodeError) as e:
-            results["sweep"] = dict(error=str(e))
 
-    results["machine"] = machine()
-    results["wall_seconds"] = time.time() - started
-    results["commands"] = commands
-    (OUT / "results.json").write_text(json.dumps(results, indent=1, default=str))
-    text = report.write(results, OUT, img_prefix="")
-    log(f"wrote {OUT / 'report.md'}")
-    if args.docs:
+def run_sweep(results, commands, spine, quick, stages):
+    stages.next("Dask sweep on 1 and 2 workers (examples/sweep.py)")
+    sweep_args = [sys.executable, str(ROOT / "examples" / "sweep.py"), "--no-progress"]
+    if quick:
+        sweep_args.append("--quick")
+    commands.append(" ".join(["python", "examples/sweep.py", *sweep_args[2:]]))
+    results["sweep"] = dict(error="examples/sweep.py did not finish")
+    try:
+        subprocess.run(sweep_args, cwd=ROOT, check=True, env=dict(
+            os.environ, VISCOELASTIC_SPINE_FMU2=str(spine["2.0"]),
+            VISCOELASTIC_SPINE_FMU3=str(spine["3.0"])))
+        sj = fmus.TARGET / "examples" / "sweep" / "sweep.json"
+        results["sweep"] = json.loads(sj.read_text())
+    except (subprocess.CalledProcessError, FileNotFoundError, json.JSONDecodeError) as e:
+        results["sweep"] = dict(error=str(e))
+
+
+def publish(results, out, docs):
+    """results.json, the report and its pictures under `out`; with `docs`, also
+    docs/benchmarks.md and docs/img/bench_*.png."""
+    (out / "results.json").write_text(json.dumps(results, indent=1, default=str))
+    text = report.write(results, out, img_prefix="")
+    log(f"wrote {out / 'report.md'}")
+    if docs:
         docs = ROOT / "docs"
         (docs / "img").mkdir(parents=True, exist_ok=True)
-        for png in OUT.glob("bench_*.png"):
+        for png in out.glob("bench_*.png"):
             shutil.copy(png, docs / "img" / png.name)
         (docs / "benchmarks.md").write_text(report.render(results, img_prefix="img/"))
         log(f"wrote {docs / 'benchmarks.md'} and docs/img/bench_*.png")
     print(text)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="small sizes, few repetitions")
+    ap.add_argument("--cap", type=float, default=None,
+                    help="CPU seconds per method-of-lines sweep (default 180, quick 15); the "
+                         "wall-time cap is twice that")
+    ap.add_argument("--docs", action="store_true", help="also write docs/benchmarks.md")
+    ap.add_argument("--skip-cargo", action="store_true",
+                    help="reuse target/bench/{rod.txt,fmi_host.json,exact_ramp.csv}")
+    ap.add_argument("--skip-sweep", action="store_true", help="no Dask sweep")
+    ap.add_argument("--out", type=Path, default=fmus.TARGET / "bench",
+                    help="where the report goes (default target/bench)")
+    args = ap.parse_args(argv)
+    out = args.out.resolve()
+    quick = args.quick
+    cap = args.cap if args.cap is not None else (15.0 if quick else 180.0)
+    out.mkdir(parents=True, exist_ok=True)
+    started = time.time()
+    stages = Stages(total=(0 if args.skip_cargo else 3) + 8 + (0 if args.skip_sweep else 1))
+    results = dict(quick=quick, cap=cap, machine_before=machine())
+    commands = [f"{Path(sys.executable).name} bench/run.py " + " ".join(argv or sys.argv[1:])]
+
+    spine, noop, numpy_fmu = find_fmus()
+    if not args.skip_cargo:
+        run_cargo_benches(out, quick, spine, noop, numpy_fmu, stages)
+    commands += ["cargo run --release --example exact_reference > target/bench/exact_ramp.csv",
+                 "cargo bench --bench rod" + (" -- --quick" if quick else ""),
+                 "cargo bench --bench fmi_host -- " + " ".join(
+                     ["--json", "target/bench/fmi_host.json"] + (["--quick"] if quick else []))]
+    rod_txt = (out / "rod.txt").read_text()
+    results["rod"] = parse_rod(rod_txt)
+    results["reference_loops"] = parse_reference(rod_txt)
+    results["host"] = json.loads((out / "fmi_host.json").read_text())
+    times, exact = measure.load_reference(out / "exact_ramp.csv")
+    results["reference_points"] = len(times)
+
+    # Same answer first.
+    dirs = extract_fmus(out, spine, noop, numpy_fmu)
+    stages.next("checking that every peer gives the FMU's answer")
+    results["checks"] = measure.check_same_answers(dirs["spine FMI 2.0"],
+                                                   dirs["PythonFMU numpy FMI 2.0"], times, exact)
+    log(f"checks: {results['checks']}")
+    measure_costs(results, dirs, quick, stages)
+    measure_accuracy(results, dirs, times, exact, quick, cap, stages)
+    if not args.skip_sweep:
+        run_sweep(results, commands, spine, quick, stages)
+
+    results["machine"] = machine()
+    results["wall_seconds"] = time.time() - started
+    results["commands"] = commands
+    publish(results, out, args.docs)
 
 
 if __name__ == "__main__":

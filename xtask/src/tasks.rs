@@ -168,6 +168,8 @@ pub fn bench(ctx: &Ctx, args: &[String]) -> Result<(), String> {
                 .arg(&script)
                 .args(args)
                 .env("MPLBACKEND", "Agg")
+                // Progress lines as they are printed, also when the output goes to a pipe.
+                .env("PYTHONUNBUFFERED", "1")
                 .current_dir(&ctx.root),
             ctx,
             &fmus,
@@ -208,6 +210,8 @@ pub fn example(ctx: &Ctx, args: &[String]) -> Result<(), String> {
         run(with_fmus(
             cmd.args(rest)
                 .env("MPLBACKEND", "Agg")
+                // Progress lines as they are printed, also when the output goes to a pipe.
+                .env("PYTHONUNBUFFERED", "1")
                 .current_dir(&ctx.root),
             ctx,
             &fmus,
