@@ -157,33 +157,48 @@ def plots(results, out_dir):
     import matplotlib.pyplot as plt
 
     out_dir = Path(out_dir)
-    fig, ax = plt.subplots(figsize=(8, 5.5))
-    series = [("ours: spine FMU, compiled host loop", results["host"]["accuracy"], "o-", "C0"),
-              ("ours: spine FMU through fmpy", results.get("acc_fmpy", []), "o:", "C4"),
-              ("numpy method of characteristics", results["acc_numpy"], "s--", "C1")]
+    fig, ax = plt.subplots(figsize=(10.5, 5.5))
+    # Where each series writes its N labels, so that series whose points meet (the FMU through
+    # the compiled loop and through fmpy, at large N) do not write over each other; the two
+    # method-of-lines series cross, so they label their first and last N only, beside the ends.
+    left_below = dict(xytext=(-5, -4), ha="right", va="top")
+    right_above = dict(xytext=(5, 3), ha="left", va="bottom")
+    series = [("ours: spine FMU, compiled host loop", results["host"]["accuracy"], "o-", "C0",
+               left_below),
+              ("ours: spine FMU through fmpy", results.get("acc_fmpy", []), "o:", "C4",
+               right_above),
+              ("numpy method of characteristics", results["acc_numpy"], "s--", "C1",
+               right_above)]
     for method, color in (("BDF", "C2"), ("LSODA", "C3")):
         mol = results.get(f"acc_mol_{method}")
         if mol:
-            series.append((f"method of lines + scipy {method}", mol["rows"], "^-", color))
-    for label, rows, style, color in series:
+            series.append((f"method of lines + scipy {method}", mol["rows"], "^-", color, None))
+    for label, rows, style, color, place in series:
         rows = [r for r in rows if r.get("max_error") is not None]
         if not rows:
             continue
         xs = [r["cpu_seconds"] for r in rows]
         ys = [r["max_error"] for r in rows]
         ax.loglog(xs, ys, style, color=color, label=label)
-        for r in rows:
-            ax.annotate(str(r["cells"]), (r["cpu_seconds"], r["max_error"]), fontsize=7,
-                        xytext=(3, 3), textcoords="offset points", color=color)
+        if place is None:
+            ends = (dict(xytext=(-6, 0), ha="right", va="center"),
+                    dict(xytext=(6, 0), ha="left", va="center"))
+            labelled = [(rows[0], ends[0]), (rows[-1], ends[1])]
+        else:
+            labelled = [(r, place) for r in rows]
+        for r, where in labelled:
+            ax.annotate(str(r["cells"]), (r["cpu_seconds"], r["max_error"]), fontsize=9,
+                        textcoords="offset points", color=color, **where)
     for t in TARGETS:
         ax.axhline(t, color="grey", lw=0.8, ls=":")
-        ax.text(ax.get_xlim()[0], t, f" {t:.0e}", va="bottom", fontsize=8, color="grey")
-    ax.set_xlabel("CPU time of one 0.3 s run [s]")
-    ax.set_ylabel("max |head acceleration error| / plateau")
+        ax.text(0.995, t, f"target {t:.0e} ", va="bottom", ha="right", fontsize=9, color="grey",
+                transform=ax.get_yaxis_transform())
+    ax.set_xlabel("CPU time of one 0.3 s run [s]", fontsize=11)
+    ax.set_ylabel("max |head acceleration error| / plateau", fontsize=11)
     ax.set_title("Maxwell spine, 4.5 g ramp (rise 0.05 s): error against CPU time\n"
                  "(labels: number of cells N)")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=9, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     fig.savefig(out_dir / "bench_error_vs_cpu.png", dpi=110)
     plt.close(fig)
