@@ -199,15 +199,23 @@ def fit_csv(spine, path, args, out, plt):
     (out / "csv_fit.json").write_text(json.dumps(result, indent=1))
 
 
-def demo(spine, args, out, plt):
-    plateau = 4.5 * G
-    rise = 0.05
-    summary = dict(truth=dict(youngsModulus=E_TRUE, viscosity=ETA_TRUE),
-                   start=dict(youngsModulus=E_START, viscosity=ETA_START))
-    fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
-    print(f"Truth: {describe(spine, E_TRUE, ETA_TRUE)}; start: {describe(spine, E_START, ETA_START)}")
+_BEGIN = time.perf_counter()
 
-    # 1. Clean data, through a CSV file as a user's data would come.
+
+def stage(msg):
+    """A progress line with the time since the start, shown at once even through a pipe."""
+    print(f"[fit {time.perf_counter() - _BEGIN:5.1f} s] {msg}", flush=True)
+
+
+def plot_fit(ax, t, head, model, base, model_label="fitted model", input_label="input"):
+    ax.plot(t * 1e3, head / G, ".", ms=2, label="synthetic measured head")
+    ax.plot(t * 1e3, model / G, "-", lw=1, label=model_label)
+    ax.plot(t * 1e3, base / G, "k:", label=input_label)
+
+
+def fit_clean(spine, args, out, ax, plateau, rise):
+    """Clean data, through a CSV file as a user's data would come: the constants come back."""
+    stage("1/4 clean data: fitting E and viscosity")
     t, base, head = synthesize(spine, ramp(plateau, rise), cells=args.cells)
     write_csv(out / "synthetic.csv", t, base, head)
     t, base, head = read_csv(out / "synthetic.csv")
@@ -215,19 +223,39 @@ def demo(spine, args, out, plt):
     begin = time.perf_counter()
     e, eta, err = fitter.fit()
     secs = time.perf_counter() - begin
-    summary["clean"] = dict(youngsModulus=e, viscosity=eta, error=err, runs=fitter.runs,
-                            seconds=secs, rel_err_youngsModulus=e / E_TRUE - 1,
-                            rel_err_viscosity=eta / ETA_TRUE - 1)
     print(f"Clean: {describe(spine, e, eta)}; off by {e / E_TRUE - 1:+.2e}, "
           f"{eta / ETA_TRUE - 1:+.2e}; area error {err:.2e} ({fitter.runs} FMU runs, {secs:.1f} s)")
-    model = fitter.model(e, eta)
-    ax = axes[0]
-    ax.plot(t * 1e3, head / G, ".", ms=2, label="synthetic measured head")
-    ax.plot(t * 1e3, model / G, "-", lw=1, label="fitted model")
-    ax.plot(t * 1e3, base / G, "k:", label="input")
+    plot_fit(ax, t, head, fitter.model(e, eta), base)
     ax.set_title(f"clean: E {e / E_TRUE - 1:+.1e}, visc. {eta / ETA_TRUE - 1:+.1e} off", fontsize=8)
+    return dict(youngsModulus=e, viscosity=eta, error=err, runs=fitter.runs, seconds=secs,
+                rel_err_youngsModulus=e / E_TRUE - 1, rel_err_viscosity=eta / ETA_TRUE - 1)
 
-    # 2. 1 % noise.
+
+def noise_seeds(spine, args, plateau, rise):
+    """Coverage: the same fit over other noise draws; how often does +-2 sigma hold the truth?"""
+    draws, covered = [], 0
+    for k in tqdm(range(args.seeds), desc="noise seeds", unit="fit", leave=False,
+                  disable=args.no_progress):
+        t, base, head = synthesize(spine, ramp(plateau, rise), noise=0.01, plateau=plateau,
+                                   seed=SEED + 1000 + k, cells=args.cells)
+        f = Fitter(spine, t, list(zip(t, base)), head, cells=args.cells)
+        fe, feta, _ = f.fit()
+        sd_e, sd_eta, _, _ = f.uncertainty(fe, feta)
+        z = np.log([fe / E_TRUE, feta / ETA_TRUE]) / [sd_e, sd_eta]
+        covered += int(np.all(np.abs(z) < 2))
+        draws.append(np.log([fe / E_TRUE, feta / ETA_TRUE]))
+    spread = np.std(draws, axis=0, ddof=1)
+    print(f"  over {args.seeds} other noise seeds: fits scatter by E {spread[0]:.3%}, viscosity "
+          f"{spread[1]:.3%}; +-2 sigma covers the truth in {covered} of {args.seeds}")
+    return dict(n=args.seeds, rel_sd_youngsModulus=float(spread[0]),
+                rel_sd_viscosity=float(spread[1]), covered_2sigma=covered)
+
+
+def fit_noisy(spine, args, ax, plateau, rise):
+    """1 % noise: the constants with their uncertainty, checked by a bootstrap and other seeds."""
+    stage("2/4 1 % noise: fitting, then the uncertainty"
+          + (f", {args.bootstrap} bootstrap refits" if args.bootstrap else "")
+          + (f", {args.seeds} noise seeds" if args.seeds else ""))
     t, base, head = synthesize(spine, ramp(plateau, rise), noise=0.01, plateau=plateau,
                                cells=args.cells)
     fitter = Fitter(spine, t, list(zip(t, base)), head, cells=args.cells)
@@ -241,63 +269,56 @@ def demo(spine, args, out, plt):
     print(f"1 % noise (seed {SEED}): {describe(spine, e, eta)}")
     print(f"  1-sigma (LAD asymptotics): E {se:.3%}, viscosity {seta:.3%}; truth at "
           f"{noisy['z_youngsModulus']:+.2f} and {noisy['z_viscosity']:+.2f} sigma; residual sigma "
-          f"{sigma / plateau:.3%} of the plateau")
+          f"{sigma / plateau:.3%} of the plateau", flush=True)
     if args.bootstrap:
         fits = fitter.bootstrap(e, eta, sigma, args.bootstrap, progress=not args.no_progress)
         bs = np.std(np.log(fits), axis=0, ddof=1)
         noisy["bootstrap"] = dict(n=args.bootstrap, rel_sd_youngsModulus=float(bs[0]),
                                   rel_sd_viscosity=float(bs[1]))
         print(f"  parametric bootstrap ({args.bootstrap} refits): E {bs[0]:.3%}, viscosity "
-              f"{bs[1]:.3%}")
+              f"{bs[1]:.3%}", flush=True)
     if args.seeds:
-        # Coverage: the same fit over other noise draws; how often does +-2 sigma hold the truth?
-        draws, covered = [], 0
-        for k in tqdm(range(args.seeds), desc="noise seeds", unit="fit", leave=False,
-                      disable=args.no_progress):
-            t, base, head = synthesize(spine, ramp(plateau, rise), noise=0.01, plateau=plateau,
-                                       seed=SEED + 1000 + k, cells=args.cells)
-            f = Fitter(spine, t, list(zip(t, base)), head, cells=args.cells)
-            fe, feta, _ = f.fit()
-            sd_e, sd_eta, _, _ = f.uncertainty(fe, feta)
-            z = np.log([fe / E_TRUE, feta / ETA_TRUE]) / [sd_e, sd_eta]
-            covered += int(np.all(np.abs(z) < 2))
-            draws.append(np.log([fe / E_TRUE, feta / ETA_TRUE]))
-        spread = np.std(draws, axis=0, ddof=1)
-        noisy["seeds"] = dict(n=args.seeds, rel_sd_youngsModulus=float(spread[0]),
-                              rel_sd_viscosity=float(spread[1]), covered_2sigma=covered)
-        print(f"  over {args.seeds} other noise seeds: fits scatter by E {spread[0]:.3%}, viscosity "
-              f"{spread[1]:.3%}; +-2 sigma covers the truth in {covered} of {args.seeds}")
-    summary["noisy"] = noisy
-    ax = axes[1]
-    ax.plot(t * 1e3, head / G, ".", ms=2, label="synthetic measured head")
-    ax.plot(t * 1e3, model / G, "-", lw=1, label="fitted model")
-    ax.plot(t * 1e3, base / G, "k:", label="input")
+        noisy["seeds"] = noise_seeds(spine, args, plateau, rise)
+    plot_fit(ax, t, head, model, base)
     ax.set_title(f"1 % noise: E {e / E_TRUE - 1:+.2%} ± {se:.2%}, "
                  f"visc. {eta / ETA_TRUE - 1:+.1%} ± {seta:.1%}", fontsize=8)
+    return noisy
 
-    # 3. A 10 % overshoot at the end of the ramp.
+
+def fit_overshoot(spine, args, ax, plateau, rise):
+    """A 10 % overshoot at the end of the ramp, fitted with the measured input and the ideal one."""
+    stage("3/4 10 % overshoot: fitting with the measured input and with the ideal ramp")
     over = overshoot_ramp(plateau, rise, 0.10, SETTLE)
     t, base, head = synthesize(spine, over, cells=args.cells)
     fitter = Fitter(spine, t, list(zip(t, base)), head, cells=args.cells)
     e1, eta1, _ = fitter.fit()
     ideal = Fitter(spine, t, ramp(plateau, rise), head, cells=args.cells)
     e2, eta2, err2 = ideal.fit()
-    summary["overshoot"] = dict(
-        measured_input=dict(youngsModulus=e1, viscosity=eta1),
-        ideal_ramp=dict(youngsModulus=e2, viscosity=eta2, error=err2),
-        bias_youngsModulus=e2 / E_TRUE - 1, bias_viscosity=eta2 / ETA_TRUE - 1)
     print(f"10 % overshoot (settling in {SETTLE * 1e3:.0f} ms, our choice): fitted with the measured "
           f"input: E {e1 / E_TRUE - 1:+.1e}, viscosity {eta1 / ETA_TRUE - 1:+.1e} off")
     print(f"  fitted with the ideal ramp (as the paper): E biased {e2 / E_TRUE - 1:+.2%}, "
           f"viscosity {eta2 / ETA_TRUE - 1:+.2%}; area error {err2:.2%}")
-    ax = axes[2]
-    ax.plot(t * 1e3, head / G, ".", ms=2, label="synthetic measured head")
-    ax.plot(t * 1e3, ideal.model(e2, eta2) / G, "-", lw=1, label="fit with ideal ramp")
-    ax.plot(t * 1e3, base / G, "k:", label="measured input (overshoot)")
+    plot_fit(ax, t, head, ideal.model(e2, eta2), base, model_label="fit with ideal ramp",
+             input_label="measured input (overshoot)")
     ax.plot(t * 1e3, np.interp(t, *zip(*ramp(plateau, rise))) / G,
             "c:", lw=0.8, label="ideal ramp")
     ax.set_title(f"10 % overshoot, ideal-ramp fit: E {e2 / E_TRUE - 1:+.1%}, "
                  f"visc. {eta2 / ETA_TRUE - 1:+.1%}", fontsize=8)
+    return dict(measured_input=dict(youngsModulus=e1, viscosity=eta1),
+                ideal_ramp=dict(youngsModulus=e2, viscosity=eta2, error=err2),
+                bias_youngsModulus=e2 / E_TRUE - 1, bias_viscosity=eta2 / ETA_TRUE - 1)
+
+
+def demo(spine, args, out, plt):
+    plateau = 4.5 * G
+    rise = 0.05
+    summary = dict(truth=dict(youngsModulus=E_TRUE, viscosity=ETA_TRUE),
+                   start=dict(youngsModulus=E_START, viscosity=ETA_START))
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
+    print(f"Truth: {describe(spine, E_TRUE, ETA_TRUE)}; start: {describe(spine, E_START, ETA_START)}")
+    summary["clean"] = fit_clean(spine, args, out, axes[0], plateau, rise)
+    summary["noisy"] = fit_noisy(spine, args, axes[1], plateau, rise)
+    summary["overshoot"] = fit_overshoot(spine, args, axes[2], plateau, rise)
     for ax in axes:
         ax.set_xlabel("time [ms]")
         ax.set_ylabel("acceleration [g]")
@@ -315,6 +336,7 @@ def family(spine, args, out, plt):
     """Figs. 6 and 7: fitted constants over plateau and onset rate."""
     levels = [4.5, 10.0] if args.quick else [4.5, 6.0, 8.0, 10.0, 12.0]
     rates = [100.0, 300.0] if args.quick else [100.0, 200.0, 400.0]
+    stage(f"4/4 family: {len(levels) * len(rates)} cases, two fits each")
     rows = []
     for i, level in enumerate(levels):
         for j, rate in enumerate(rates):
@@ -332,7 +354,7 @@ def family(spine, args, out, plt):
                              ideal=(e_i, eta_i), measured=(e_m, eta_m)))
             print(f"  family {level:4.1f} g, {rate:3.0f} g/s, overshoot {overshoot:.0%}: ideal-ramp "
                   f"fit E {e_i / E_TRUE - 1:+.1%}, visc. {eta_i / ETA_TRUE - 1:+.1%}; measured-input "
-                  f"fit E {e_m / E_TRUE - 1:+.1%}, visc. {eta_m / ETA_TRUE - 1:+.1%}")
+                  f"fit E {e_m / E_TRUE - 1:+.1%}, visc. {eta_m / ETA_TRUE - 1:+.1%}", flush=True)
     lbf = spine.units("youngsModulus")
     poise = spine.units("viscosity")
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
