@@ -109,7 +109,7 @@ def run_wave_speeds(versions) -> dict:
 def run_ramps(spine, plt, out, cells) -> dict:
     """Figs. 2, 4, 5: head acceleration against the input, elastic and Maxwell, 4.5 g and 10 g."""
     summary = {}
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.4), sharey=False)
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4.2), sharey=False)
     for ax, level in zip(axes, LEVELS_G):
         plateau = level * G
         corners = ramp(plateau, RISE)
@@ -135,14 +135,14 @@ def run_ramps(spine, plt, out, cells) -> dict:
                 label=f"head, {material.lower()} (peak {peak / G:.2f} g)",
             )
         ax.plot(r["time"] * 1e3, r["baseAcceleration"] / G, "k:", label="hip input")
-        ax.set_title(f"{level:g} g ramp, rise {RISE * 1e3:.0f} ms (rise: our choice)")
+        ax.set_title(f"{level:g} g ramp, rise {RISE * 1e3:.0f} ms (rise: our choice)", fontsize=10)
         ax.set_xlabel("time [ms]")
         ax.set_ylabel("acceleration [g]")
-        ax.legend(fontsize=9, loc="lower right")
+        # Below the axes: inside, any corner covers a curve.
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2)
         ax.grid(alpha=0.3)
     fig.suptitle(
         f"Head response to ramp inputs (E = 2.5e4 lbf/ft2, viscosity = 1e6 P, N = {cells})",
-        fontsize=9,
     )
     fig.tight_layout()
     fig.savefig(out / "ramps.png")
@@ -184,10 +184,10 @@ def run_dlf(spine, plt, out, cells, quick) -> dict:
         ("elastic, E = 3.6e4 lbf/ft2", dict(material="Elastic", youngsModulus=1.7237e6)),
         ("Maxwell, 1e7 P", dict(material="Maxwell", viscosity=1e6)),
         ("Maxwell, 1e6 P (paper)", dict(material="Maxwell", viscosity=1e5)),
-        ("Maxwell, 1e6 P, E = 3.6e4", dict(material="Maxwell", viscosity=1e5, youngsModulus=1.7237e6)),
+        ("Maxwell, 1e6 P, E = 3.6e4 lbf/ft2", dict(material="Maxwell", viscosity=1e5, youngsModulus=1.7237e6)),
         ("Maxwell, 1e5 P", dict(material="Maxwell", viscosity=1e4)),
     ]
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5.0))
     ax = axes[0]
     for label, params in curves:
         d = [peak_dlf(spine, y * 1e-3, y * 1e-3 + 0.3, cells, **params) for y in rises_ms]
@@ -196,8 +196,9 @@ def run_dlf(spine, plt, out, cells, quick) -> dict:
     ax.set_xlabel("rise time [ms]")
     ax.set_ylabel("peak head / plateau")
     ax.set_title("Dynamic load factor of a ramp input")
-    ax.legend(fontsize=8, loc="upper right", ncol=2)
-    ax.set_ylim(0.9, 2.25)
+    # Below the axes: the curves fill the plot.
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
+    ax.set_ylim(0.9, 2.1)
     ax.grid(alpha=0.3)
 
     # The bound, checked over a wide dimensionless grid: rise / travel time and k T = E T /(2 eta),
@@ -217,11 +218,11 @@ def run_dlf(spine, plt, out, cells, quick) -> dict:
     ax = axes[1]
     mesh = ax.pcolormesh(np.arange(len(ratios) + 1), np.arange(len(kts) + 1), grid,
                          cmap="viridis", vmin=0.0, vmax=2.0)
-    ax.set_xticks(np.arange(len(ratios)) + 0.5, [f"{r:g}" for r in ratios], fontsize=6, rotation=60)
-    ax.set_yticks(np.arange(len(kts)) + 0.5, [f"{k:g}" for k in kts], fontsize=7)
+    ax.set_xticks(np.arange(len(ratios)) + 0.5, [f"{r:g}" for r in ratios], fontsize=9, rotation=60)
+    ax.set_yticks(np.arange(len(kts)) + 0.5, [f"{k:g}" for k in kts], fontsize=9)
     ax.set_xlabel("rise time / wave travel time L/c")
     ax.set_ylabel("damping k L/c = E L / (2 c eta)")
-    ax.set_title(f"Maxwell rod: max over grid {grid.max():.6f} (< 2)", fontsize=9)
+    ax.set_title(f"Maxwell rod: max over grid {grid.max():.6f} (< 2)")
     fig.colorbar(mesh, ax=ax, label="dynamic load factor")
     fig.tight_layout()
     fig.savefig(out / "dlf.png")
@@ -270,7 +271,6 @@ def run_stress_maps(spine, plt, out, cells) -> dict:
     """x-t maps of the stress (stations x = 0 .. L) with the FMU's peak marked."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
     kpa = spine.units("peakCompressiveStress")
-    ft = spine.units("peakStressPosition")
     summary = {}
     for ax, level in zip(axes, LEVELS_G):
         r = spine.simulate(
@@ -280,19 +280,20 @@ def run_stress_maps(spine, plt, out, cells) -> dict:
         x = np.linspace(0.0, LENGTH, STATIONS)
         s = kpa.to(r["stress"], "kPa")
         lim = np.abs(s).max()
-        mesh = ax.pcolormesh(r["time"] * 1e3, ft.to(x, "ft"), s.T, cmap="RdBu", vmin=-lim, vmax=lim,
+        # Lengths in mm in every figure of this example (the creep figure's compression too).
+        mesh = ax.pcolormesh(r["time"] * 1e3, x * 1e3, s.T, cmap="RdBu", vmin=-lim, vmax=lim,
                              shading="nearest")
         peak = r["peakCompressiveStress"][-1]
         pos = r["peakStressPosition"][-1]
         when = r["peakStressTime"][-1]
-        ax.plot(when * 1e3, ft.to(pos, "ft"), "k*", ms=12)
-        ax.annotate(f"peak {kpa.to(peak, 'kPa'):.1f} kPa\nx = {ft.to(pos, 'ft'):.2f} ft,"
-                    f" t = {when * 1e3:.1f} ms", (when * 1e3, ft.to(pos, "ft")),
-                    xytext=(8, 8), textcoords="offset points", fontsize=7,
+        ax.plot(when * 1e3, pos * 1e3, "k*", ms=12)
+        ax.annotate(f"peak {kpa.to(peak, 'kPa'):.1f} kPa\nx = {pos * 1e3:.0f} mm,"
+                    f" t = {when * 1e3:.1f} ms", (when * 1e3, pos * 1e3),
+                    xytext=(8, 8), textcoords="offset points", fontsize=9,
                     bbox=dict(fc="w", alpha=0.8))
-        ax.set_title(f"stress, {level:g} g ramp, rise {RISE * 1e3:.0f} ms (Maxwell)", fontsize=9)
+        ax.set_title(f"stress, {level:g} g ramp, rise {RISE * 1e3:.0f} ms (Maxwell)", fontsize=10)
         ax.set_xlabel("time [ms]")
-        ax.set_ylabel("distance from hip [ft]")
+        ax.set_ylabel("distance from hip [mm]")
         fig.colorbar(mesh, ax=ax, label="stress [kPa] (negative: compression)")
         summary[f"{level:g}g"] = {
             "peakCompressiveStress_Pa": peak,

@@ -374,13 +374,14 @@ def dlf(result, plateau: float) -> float:
 
 
 def fig_setup():
-    """matplotlib without a display, small PNGs."""
+    """matplotlib without a display; PNGs whose text is readable at the width the docs show."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    plt.rcParams.update({"figure.dpi": 80, "savefig.dpi": 80, "font.size": 9})
+    plt.rcParams.update({"figure.dpi": 100, "savefig.dpi": 100, "font.size": 10,
+                         "legend.fontsize": 9})
     return plt
 
 

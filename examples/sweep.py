@@ -86,26 +86,26 @@ def run_on(client, workers, fmu, version, points, chunk, progress, label, cells=
 
 
 def maps(points, rows, out, plt, monte_carlo):
+    """sweep_dlf.png and sweep_stress.png. Units are SI throughout (E in MPa, viscosity in Pa s,
+    stress in kPa), and stresses keep the FMU's sign: negative in compression."""
     data = np.array([p + r for p, r in zip(points, rows)])
     e, eta, rise, plateau = data[:, 0], data[:, 1], data[:, 2], data[:, 3]
     dlf = data[:, 4] / plateau
     stress = data[:, 6]
     es = np.unique(e)
-    figs = {}
     if monte_carlo:
-        fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
-        sc = axes[0].scatter(rise * 1e3, eta * 10, c=dlf, s=6, cmap="viridis", vmin=0, vmax=2)
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+        sc = axes[0].scatter(rise * 1e3, eta, c=dlf, s=6, cmap="viridis", vmin=0, vmax=2)
         axes[0].set_yscale("log")
         axes[0].set_xlabel("rise time [ms]")
-        axes[0].set_ylabel("viscosity [P]")
-        axes[0].set_title(f"Dynamic load factor, {len(points)} Monte Carlo runs (max {dlf.max():.3f})",
-                          fontsize=9)
-        fig.colorbar(sc, ax=axes[0])
-        sc = axes[1].scatter(rise * 1e3, plateau / G, c=-stress / 1e3, s=6, cmap="magma_r")
+        axes[0].set_ylabel("viscosity [Pa s]")
+        axes[0].set_title(f"Dynamic load factor, {len(points)} Monte Carlo runs (max {dlf.max():.3f})")
+        fig.colorbar(sc, ax=axes[0], label="peak head / plateau")
+        sc = axes[1].scatter(rise * 1e3, plateau / G, c=stress / 1e3, s=6, cmap="magma")
         axes[1].set_xlabel("rise time [ms]")
         axes[1].set_ylabel("plateau [g]")
-        axes[1].set_title("Peak compressive stress [kPa]", fontsize=10)
-        fig.colorbar(sc, ax=axes[1])
+        axes[1].set_title("Peak compressive stress")
+        fig.colorbar(sc, ax=axes[1], label="stress [kPa] (negative: compression)")
         fig.tight_layout()
         fig.savefig(out / "sweep_dlf.png")
         plt.close(fig)
@@ -113,26 +113,26 @@ def maps(points, rows, out, plt, monte_carlo):
     etas = np.unique(eta)
     rises = np.unique(rise)
     plateaus = np.unique(plateau)
-    fig, axes = plt.subplots(1, len(es), figsize=(4.3 * len(es), 3.4), squeeze=False)
+    fig, axes = plt.subplots(1, len(es), figsize=(4.8 * len(es), 4.2), squeeze=False, sharey=True)
     for ax, ev in zip(axes[0], es):
         sel = (e == ev) & (plateau == plateaus[0])
         z = np.full((len(etas), len(rises)), np.nan)
         for k in np.flatnonzero(sel):
             z[np.searchsorted(etas, eta[k]), np.searchsorted(rises, rise[k])] = dlf[k]
-        mesh = ax.pcolormesh(rises * 1e3, etas * 10, z, cmap="viridis", vmin=0.8, vmax=2.0,
+        mesh = ax.pcolormesh(rises * 1e3, etas, z, cmap="viridis", vmin=0.8, vmax=2.0,
                              shading="nearest")
-        cs = ax.contour(rises * 1e3, etas * 10, z, levels=[1.2, 1.5, 1.8, 1.95], colors="w",
-                        linewidths=0.6)
-        ax.clabel(cs, fontsize=6)
+        cs = ax.contour(rises * 1e3, etas, z, levels=[1.2, 1.5, 1.8, 1.95], colors="w",
+                        linewidths=0.8)
+        ax.clabel(cs, fontsize=9)
         ax.set_yscale("log")
         ax.set_xlabel("rise time [ms]")
-        ax.set_ylabel("viscosity [P]")
-        ax.set_title(f"DLF, E = {ev * 0.020885434:.3g} lbf/ft2 (max {np.nanmax(z):.3f})", fontsize=8)
+        ax.set_title(f"DLF, E = {ev / 1e6:.3g} MPa (max {np.nanmax(z):.3f})")
+    axes[0][0].set_ylabel("viscosity [Pa s]")
     fig.colorbar(mesh, ax=axes[0].tolist(), label="peak head / plateau")
     fig.savefig(out / "sweep_dlf.png", bbox_inches="tight")
     plt.close(fig)
 
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.3))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     ev = es[len(es) // 2]
     eta0 = etas[np.argmin(np.abs(np.log(etas / 1e5)))]
     sel = (e == ev) & (eta == eta0)
@@ -143,21 +143,34 @@ def maps(points, rows, out, plt, monte_carlo):
     fig.colorbar(mesh, ax=axes[0], label="peak compressive stress [kPa]\n(negative: compression)")
     axes[0].set_xlabel("rise time [ms]")
     axes[0].set_ylabel("plateau [g]")
-    axes[0].set_title(f"E = {ev * 0.020885434:.3g} lbf/ft2, viscosity {eta0 * 10:.3g} P", fontsize=10)
+    axes[0].set_title(f"E = {ev / 1e6:.3g} MPa, viscosity {eta0:.3g} Pa s".replace("e+0", "e"))
     sel = (e == ev) & (plateau == plateaus[0])
     z = np.full((len(etas), len(rises)), np.nan)
     for k in np.flatnonzero(sel):
+        # Both negative (compression), so the ratio is positive.
         z[np.searchsorted(etas, eta[k]), np.searchsorted(rises, rise[k])] = (
-            -stress[k] / (plateau[k] * 1855.4 * 0.762))
-    mesh = axes[1].pcolormesh(rises * 1e3, etas * 10, z, cmap="magma_r", shading="nearest")
-    fig.colorbar(mesh, ax=axes[1], label="peak stress / static hip stress rho A L")
+            stress[k] / (-plateau[k] * 1855.4 * 0.762))
+    mesh = axes[1].pcolormesh(rises * 1e3, etas, z, cmap="magma_r", shading="nearest")
+    fig.colorbar(mesh, ax=axes[1],
+                 label="peak compressive stress\n/ static hip stress -rho A L")
     axes[1].set_yscale("log")
     axes[1].set_xlabel("rise time [ms]")
-    axes[1].set_ylabel("viscosity [P]")
-    axes[1].set_title("Peak compressive stress over its static value", fontsize=10)
+    axes[1].set_ylabel("viscosity [Pa s]")
+    axes[1].set_title("Peak compressive stress over its static value")
     fig.tight_layout()
     fig.savefig(out / "sweep_stress.png")
     plt.close(fig)
+
+
+def read_results(path: Path):
+    """The points and result rows of a results.csv that this script wrote."""
+    with open(path, newline="") as f:
+        r = csv.reader(f)
+        header = next(r)
+        if header != list(COLUMNS):
+            raise SystemExit(f"{path}: not a results.csv of this script (columns {header})")
+        data = [[float(x) for x in row] for row in r]
+    return [tuple(d[:4]) for d in data], [tuple(d[4:]) for d in data]
 
 
 def main(argv=None):
@@ -171,7 +184,17 @@ def main(argv=None):
     parser.add_argument("--chunk", type=int, default=20, help="points per Dask task")
     parser.add_argument("--cells", type=int, default=100)
     parser.add_argument("--no-progress", action="store_true")
+    parser.add_argument("--redraw", type=Path, metavar="CSV",
+                        help="only draw the pictures from the results.csv of an earlier run "
+                             "(with --monte-carlo N if that run was one)")
     args = parser.parse_args(argv)
+    if args.redraw:
+        points, rows = read_results(args.redraw)
+        out = output_dir("sweep")
+        maps(points, rows, out, fig_setup(), bool(args.monte_carlo))
+        print(f"Drew {out}/sweep_dlf.png" + ("" if args.monte_carlo else ", sweep_stress.png")
+              + f" from {args.redraw}")
+        return
 
     from distributed import Client, LocalCluster
 
