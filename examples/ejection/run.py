@@ -106,6 +106,102 @@ def figures(r):
     }
 
 
+def run_hosts(seat, spine, injury, archive, directory, stop, step, out):
+    """The default ejection on every host; the results (also as CSV) and the wall seconds."""
+    runs, seconds = {}, {}
+    hosts = [
+        (REFERENCE, lambda: master.simulate(seat["2.0"], spine["2.0"], injury["2.0"], stop,
+                                            step)),
+        ("fmpy master (FMI 3.0)",
+         lambda: master.simulate(seat["3.0"], spine["3.0"], injury["3.0"], stop, step)),
+        ("fmpy.ssp", lambda: ssp.run_fmpy_ssp(archive, stop, step)),
+        ("libcosim", lambda: ssp.run_libcosim(directory, stop, step)),
+    ]
+    for host, run in hosts:
+        t0 = time.perf_counter()
+        runs[host] = run()
+        seconds[host] = time.perf_counter() - t0
+        print(f"{host}: {len(runs[host]['time'])} points in {seconds[host]:.2f} s")
+        slug = host.replace(" ", "_").replace("(", "").replace(")", "").replace(".", "")
+        write_csv(runs[host], out / f"results_{slug}.csv")
+    return runs, seconds
+
+
+def print_agreement(diffs, worst):
+    key = ["Seat.hipAcceleration", "Spine.headAcceleration", "Seat.seatAcceleration",
+           "Spine.hipForce", "Injury.maxDRz", "Injury.peakBeta"]
+    print(f"\nlargest difference from {REFERENCE}, relative to each signal's peak:")
+    print(f"{'host':24s}" + "".join(f"{k.split('.')[1][:18]:>20s}" for k in key) + f"{'any signal':>14s}")
+    for h, d in diffs.items():
+        print(f"{h:24s}" + "".join(f"{d[k]:20.1e}" for k in key) + f"{worst[h]:14.1e}")
+
+
+def print_default(d):
+    print("\ndefault ejection: " + ", ".join(f"{k} {v:.4g}" for k, v in d.items()))
+    print(f"DRI (seat) {d['dri']:.2f}, Brinkley beta {d['peak_beta']:.3f} at "
+          f"{d['peak_beta_time'] * 1e3:.1f} ms; the spine's dynamicResponseIndex (pelvis) "
+          f"{d['dri_pelvis']:.2f}; peak strain {d['peak_strain']:.3f} "
+          f"({'within' if d['small_strain_valid'] else 'outside'} the small-strain range); peak "
+          f"lumbar load {d['peak_lumbar_load'] / 1e3:.2f} kN = {d['lumbar_load_ratio']:.2f} of the "
+          f"1500 lbf lumbar limit")
+
+
+def thrust_sweep(seat, spine, injury, stop, step):
+    """The default ejection over the catapult thrust, without the rocket."""
+    sweep = []
+    for thrust in [16e3, 18e3, 20e3, 22e3, 24e3, 26.3e3, 28e3, 30e3, 32e3]:
+        r = master.simulate(seat["2.0"], spine["2.0"], injury["2.0"], stop, step,
+                            parameters={"Seat.catapultThrust": thrust,
+                                        "Seat.rocketBurnTime": 0.0})
+        sweep.append({"catapult_thrust": thrust, **figures(r)})
+        s = sweep[-1]
+        print(f"catapult thrust {thrust / 1e3:5.1f} kN: pulse {s['peak_seat_g']:5.2f} g, "
+              f"exit {s['exit_velocity']:5.2f} m/s, DRI {s['dri']:5.2f} (pelvis "
+              f"{s['dri_pelvis']:5.2f}), beta {s['peak_beta']:5.3f}, "
+              f"peak stress {s['peak_compressive_stress'] / 1e3:7.1f} kPa")
+    return sweep
+
+
+def step_convergence(seat, spine, injury, stop, step, reference):
+    """The co-simulation's own error: the Jacobi coupling holds each input over a step, so the
+    results converge to first order in the communication step."""
+    convergence = []
+    for h in [1e-3, 5e-4, 2e-4, 1e-4, 5e-5]:
+        r = reference if h == step else master.simulate(
+            seat["2.0"], spine["2.0"], injury["2.0"], stop, h)
+        f = figures(r)
+        convergence.append({"communication_step": h, "dri": f["dri"],
+                            "dri_pelvis": f["dri_pelvis"], "peak_beta": f["peak_beta"],
+                            "exit_velocity": f["exit_velocity"],
+                            "peak_head_g": f["peak_head_g"]})
+        print(f"communication step {h:7.1e} s: DRI {f['dri']:.4f} (pelvis "
+              f"{f['dri_pelvis']:.4f}), beta {f['peak_beta']:.4f}, exit "
+              f"{f['exit_velocity']:.4f} m/s, peak head {f['peak_head_g']:.3f} g")
+    return convergence
+
+
+def draw(runs, sweep, out, docs):
+    """The pictures under `out` (with `docs`, also into docs/img/); their names."""
+    ref = runs[REFERENCE]
+    pictures = {
+        "ejection_accelerations.png": lambda p: plots.accelerations(ref, p),
+        "ejection_stress.png": lambda p: plots.stress(ref, SPINE_LENGTH, p),
+        "ejection_criteria.png": lambda p: plots.criteria(
+            ref, figures(ref), {"z+": 15.2, "lumbar": LUMBAR_LIMIT}, p),
+        "ejection_agreement.png": lambda p: plots.agreement(
+            runs, REFERENCE, ["Seat.hipAcceleration", "Spine.headAcceleration"], p),
+    }
+    if sweep:
+        pictures["ejection_dri_sweep.png"] = lambda p: plots.dri_sweep(sweep, figures(ref), p)
+    for name, picture in pictures.items():
+        picture(out / name)
+        if docs:
+            img = HERE.parents[1] / "docs" / "img"
+            img.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(out / name, img / name)
+    return list(pictures)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--stop", type=float, default=0.5, help="stop time [s]")
@@ -125,93 +221,24 @@ def main(argv=None):
     archive, directory = ssp.build(fmi2, out / "ssp", args.stop, args.step)
     print(f"SSP: {archive} and {directory}")
 
-    runs, seconds = {}, {}
-    hosts = [
-        (REFERENCE, lambda: master.simulate(seat["2.0"], spine["2.0"], injury["2.0"], args.stop,
-                                            args.step)),
-        ("fmpy master (FMI 3.0)",
-         lambda: master.simulate(seat["3.0"], spine["3.0"], injury["3.0"], args.stop,
-                                 args.step)),
-        ("fmpy.ssp", lambda: ssp.run_fmpy_ssp(archive, args.stop, args.step)),
-        ("libcosim", lambda: ssp.run_libcosim(directory, args.stop, args.step)),
-    ]
-    for host, run in hosts:
-        t0 = time.perf_counter()
-        runs[host] = run()
-        seconds[host] = time.perf_counter() - t0
-        print(f"{host}: {len(runs[host]['time'])} points in {seconds[host]:.2f} s")
-        slug = host.replace(" ", "_").replace("(", "").replace(")", "").replace(".", "")
-        write_csv(runs[host], out / f"results_{slug}.csv")
-
+    runs, seconds = run_hosts(seat, spine, injury, archive, directory, args.stop, args.step, out)
     diffs = compare(runs)
     worst = {h: max(d.values()) for h, d in diffs.items()}
-    key = ["Seat.hipAcceleration", "Spine.headAcceleration", "Seat.seatAcceleration",
-           "Spine.hipForce", "Injury.maxDRz", "Injury.peakBeta"]
-    print(f"\nlargest difference from {REFERENCE}, relative to each signal's peak:")
-    print(f"{'host':24s}" + "".join(f"{k.split('.')[1][:18]:>20s}" for k in key) + f"{'any signal':>14s}")
-    for h, d in diffs.items():
-        print(f"{h:24s}" + "".join(f"{d[k]:20.1e}" for k in key) + f"{worst[h]:14.1e}")
+    print_agreement(diffs, worst)
 
     ref = runs[REFERENCE]
     summary = {"stop_time": args.stop, "communication_step": args.step,
                "default": figures(ref), "agreement": diffs, "worst_agreement": worst,
                "wall_seconds": seconds}
-    print("\ndefault ejection: " + ", ".join(f"{k} {v:.4g}" for k, v in summary["default"].items()))
-    d = summary["default"]
-    print(f"DRI (seat) {d['dri']:.2f}, Brinkley beta {d['peak_beta']:.3f} at "
-          f"{d['peak_beta_time'] * 1e3:.1f} ms; the spine's dynamicResponseIndex (pelvis) "
-          f"{d['dri_pelvis']:.2f}; peak strain {d['peak_strain']:.3f} "
-          f"({'within' if d['small_strain_valid'] else 'outside'} the small-strain range); peak "
-          f"lumbar load {d['peak_lumbar_load'] / 1e3:.2f} kN = {d['lumbar_load_ratio']:.2f} of the "
-          f"1500 lbf lumbar limit")
+    print_default(summary["default"])
 
     sweep = []
     if not args.no_sweep:
-        for thrust in [16e3, 18e3, 20e3, 22e3, 24e3, 26.3e3, 28e3, 30e3, 32e3]:
-            r = master.simulate(seat["2.0"], spine["2.0"], injury["2.0"], args.stop, args.step,
-                                parameters={"Seat.catapultThrust": thrust,
-                                            "Seat.rocketBurnTime": 0.0})
-            sweep.append({"catapult_thrust": thrust, **figures(r)})
-            s = sweep[-1]
-            print(f"catapult thrust {thrust / 1e3:5.1f} kN: pulse {s['peak_seat_g']:5.2f} g, "
-                  f"exit {s['exit_velocity']:5.2f} m/s, DRI {s['dri']:5.2f} (pelvis "
-                  f"{s['dri_pelvis']:5.2f}), beta {s['peak_beta']:5.3f}, "
-                  f"peak stress {s['peak_compressive_stress'] / 1e3:7.1f} kPa")
+        sweep = thrust_sweep(seat, spine, injury, args.stop, args.step)
         summary["sweep"] = sweep
+        summary["convergence"] = step_convergence(seat, spine, injury, args.stop, args.step, ref)
 
-    # The co-simulation's own error: the Jacobi coupling holds each input over a step, so the
-    # results converge to first order in the communication step.
-    convergence = []
-    if not args.no_sweep:
-        for h in [1e-3, 5e-4, 2e-4, 1e-4, 5e-5]:
-            r = runs[REFERENCE] if h == args.step else master.simulate(
-                seat["2.0"], spine["2.0"], injury["2.0"], args.stop, h)
-            f = figures(r)
-            convergence.append({"communication_step": h, "dri": f["dri"],
-                                "dri_pelvis": f["dri_pelvis"], "peak_beta": f["peak_beta"],
-                                "exit_velocity": f["exit_velocity"],
-                                "peak_head_g": f["peak_head_g"]})
-            print(f"communication step {h:7.1e} s: DRI {f['dri']:.4f} (pelvis "
-                  f"{f['dri_pelvis']:.4f}), beta {f['peak_beta']:.4f}, exit "
-                  f"{f['exit_velocity']:.4f} m/s, peak head {f['peak_head_g']:.3f} g")
-        summary["convergence"] = convergence
-
-    pictures = {
-        "ejection_accelerations.png": lambda p: plots.accelerations(ref, p),
-        "ejection_stress.png": lambda p: plots.stress(ref, SPINE_LENGTH, p),
-        "ejection_criteria.png": lambda p: plots.criteria(
-            ref, figures(ref), {"z+": 15.2, "lumbar": LUMBAR_LIMIT}, p),
-        "ejection_agreement.png": lambda p: plots.agreement(
-            runs, REFERENCE, ["Seat.hipAcceleration", "Spine.headAcceleration"], p),
-    }
-    if sweep:
-        pictures["ejection_dri_sweep.png"] = lambda p: plots.dri_sweep(sweep, figures(ref), p)
-    for name, draw in pictures.items():
-        draw(out / name)
-        if args.docs:
-            docs = HERE.parents[1] / "docs" / "img"
-            docs.mkdir(parents=True, exist_ok=True)
-            shutil.copyfile(out / name, docs / name)
+    pictures = draw(runs, sweep, out, args.docs)
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     print(f"\nwrote {out}/summary.json, results_*.csv and " + ", ".join(pictures))
 
