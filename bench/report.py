@@ -247,11 +247,10 @@ def cost_per_sim_second(row):
     return ns * 1e-9 * (n + 1) * steps_per_second
 
 
-def render(results, img_prefix=""):
+def _preamble(L, results, img_prefix):
+    """The title, where the page comes from, the machine and the commands."""
     m = results["machine"]
-    host = results["host"]
     q = " (quick run: small sizes, few repetitions)" if results["quick"] else ""
-    L = []
     L.append("# Benchmarks" + q)
     L.append("")
     if img_prefix:
@@ -276,6 +275,10 @@ def render(results, img_prefix=""):
     L.extend(results["commands"])
     L.append("```")
     L.append("")
+
+
+def _targets(L, results, img_prefix):
+    """## Targets: each target, its measured value and the verdict."""
     L.append("## Targets")
     L.append("")
     L.append("| target | measured | verdict |")
@@ -283,6 +286,10 @@ def render(results, img_prefix=""):
     for t, meas, verdict in headline(results):
         L.append(f"| {t} | {meas} | {verdict} |")
     L.append("")
+
+
+def _core_throughput(L, results, img_prefix):
+    """## Core throughput: `cargo bench --bench rod`, the reference loops, the CPU-time figures."""
     L.append("## Core throughput (`cargo bench --bench rod`)")
     L.append("")
     L.append("One cell update is one node advanced by one internal step `dt = dx/c`, with both "
@@ -324,6 +331,11 @@ def render(results, img_prefix=""):
     L.append("")
     L.append(f"![throughput]({img_prefix}bench_throughput.png)")
     L.append("")
+
+
+def _fmi_overhead(L, results, img_prefix):
+    """## FMI overhead: the compiled host loop and fmpy against the bare core and the no-op FMU."""
+    host = results["host"]
     L.append("## FMI overhead at N = 100, 1 ms communication step")
     L.append("")
     L.append("Compiled host loop (`cargo bench --bench fmi_host`: the `fmi` crate loads the "
@@ -399,6 +411,10 @@ def render(results, img_prefix=""):
                  "overhead (the no-op FMU's whole step costs "
                  f"{_fmt_s(oh['no-op FMI 2.0'] * 1e-9)} in the compiled host).")
     L.append("")
+
+
+def _peers(L, results, img_prefix):
+    """## Peers: the same answer first, then the cost of the numpy and PythonFMU peers."""
     L.append("## Peers")
     L.append("")
     c = results["checks"]
@@ -430,6 +446,11 @@ def render(results, img_prefix=""):
         else:
             L.append(f"| {n} | {_fmt_s(v)} | {_fmt_s(ours)} | {v / ours:.0f} |")
     L.append("")
+
+
+def _accuracy_per_cost(L, results, img_prefix):
+    """## Accuracy per cost: the FMU, numpy and the method of lines."""
+    host = results["host"]
     L.append("## Accuracy per cost")
     L.append("")
     L.append(f"Head acceleration on the paper's 4.5 g ramp (rise 0.05 s, paper constants) at "
@@ -488,6 +509,11 @@ def render(results, img_prefix=""):
                  + ". The peers' answers are compared with the FMU's on the grid (communication "
                  "steps of 3 internal steps), where that correction does not apply.")
     L.append("")
+
+
+def _real_time(L, results, img_prefix):
+    """## Real time: CPU per simulated second per grid size."""
+    host = results["host"]
     L.append("## Real time (spine FMU, FMI 2.0, compiled host loop, 1 ms steps)")
     L.append("")
     L.append("| N | simulated | CPU | real-time factor |")
@@ -496,6 +522,10 @@ def render(results, img_prefix=""):
         L.append(f"| {r['cells']} | {r['sim_seconds']:.3g} s | {_fmt_s(r['cpu_seconds'])} | "
                  f"{r['sim_seconds'] / r['cpu_seconds']:.3g} |")
     L.append("")
+
+
+def _scale(L, results, img_prefix):
+    """## Scale: the Dask sweep."""
     L.append("## Scale (Dask sweep, `examples/sweep.py`)")
     L.append("")
     s = results.get("sweep")
@@ -519,6 +549,14 @@ def render(results, img_prefix=""):
     L.append("")
     L.append(f"Whole benchmark run: {results['wall_seconds'] / 60:.1f} min wall time.")
     L.append("")
+
+
+def render(results, img_prefix=""):
+    """The report as Markdown; `img_prefix` is the path of its pictures from the page."""
+    L = []
+    for section in (_preamble, _targets, _core_throughput, _fmi_overhead, _peers,
+                    _accuracy_per_cost, _real_time, _scale):
+        section(L, results, img_prefix)
     return "\n".join(L)
 
 
