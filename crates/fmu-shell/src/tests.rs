@@ -5,12 +5,37 @@
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 
-use crate::ffi::{Fmi2CallbackFunctions, Fmi2LoggerFn, Fmi3LogFn};
+use crate::ffi::{self, Family, Fmi2CallbackFunctions, Fmi2LoggerFn, Fmi3LogFn};
+use crate::instance::Value;
 use crate::table::{allowed, is_allowed};
 use crate::{
     fmi2, fmi3, Causality, Initial, Instance, Model, ModelInfo, Op, State, StepFailure, VarInfo,
     VarType, Variability, Version, PANIC_VR,
 };
+
+/// A get of `family` through the shells' shared function, with one count for both arrays.
+unsafe fn get_n<V: Value>(
+    version: Version,
+    c: *mut c_void,
+    family: &Family,
+    vr: *const u32,
+    values: *mut V,
+    n: usize,
+) -> c_int {
+    unsafe { ffi::get_values::<M>(c, version, family, vr, n, values, n) }
+}
+
+/// A set of `family` through the shells' shared function, with one count for both arrays.
+unsafe fn set_n<V: Value>(
+    version: Version,
+    c: *mut c_void,
+    family: &Family,
+    vr: *const u32,
+    values: *const V,
+    n: usize,
+) -> c_int {
+    unsafe { ffi::set_values::<M>(c, version, family, vr, n, values, n) }
+}
 
 const TOKEN: &str = "{11111111-2222-3333-4444-555555555555}";
 
@@ -475,12 +500,11 @@ impl Fmu {
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> c_int {
         unsafe {
             match self.version {
-                Version::Fmi2 => fmi2::set_values::<M>(
-                    self.c,
+                Version::Fmi2 => set_n(
                     fmi2::V,
+                    self.c,
                     &fmi2::REAL,
                     vrs.as_ptr(),
-                    vrs.len(),
                     values.as_ptr(),
                     vrs.len(),
                 ),
@@ -500,12 +524,11 @@ impl Fmu {
         let mut out = vec![f64::NAN; n];
         let s = unsafe {
             match self.version {
-                Version::Fmi2 => fmi2::get_values::<M>(
-                    self.c,
+                Version::Fmi2 => get_n(
                     fmi2::V,
+                    self.c,
                     &fmi2::REAL,
                     vrs.as_ptr(),
-                    vrs.len(),
                     out.as_mut_ptr(),
                     vrs.len(),
                 ),
@@ -525,12 +548,11 @@ impl Fmu {
     fn set_int(&mut self, vrs: &[u32], values: &[i32]) -> c_int {
         unsafe {
             match self.version {
-                Version::Fmi2 => fmi2::set_values::<M>(
-                    self.c,
+                Version::Fmi2 => set_n(
                     fmi2::V,
+                    self.c,
                     &fmi2::INTEGER,
                     vrs.as_ptr(),
-                    vrs.len(),
                     values.as_ptr(),
                     vrs.len(),
                 ),
@@ -740,24 +762,15 @@ fn call(f: &mut Fmu, op: Op, member: usize, donor: &[u8]) -> Option<(&'static st
             (Version::Fmi3, Op::Reset, 0) => ("fmi3Reset", f.reset()),
             (Version::Fmi2, Op::Get, 0) => (
                 "fmi2GetReal",
-                fmi2::get_values::<M>(
-                    c,
-                    fmi2::V,
-                    &fmi2::REAL,
-                    vr_y.as_ptr(),
-                    1,
-                    out.as_mut_ptr(),
-                    1,
-                ),
+                get_n(fmi2::V, c, &fmi2::REAL, vr_y.as_ptr(), out.as_mut_ptr(), 1),
             ),
             (Version::Fmi2, Op::Get, 1) => (
                 "fmi2GetInteger",
-                fmi2::get_values::<M>(
-                    c,
+                get_n(
                     fmi2::V,
+                    c,
                     &fmi2::INTEGER,
                     [N].as_ptr(),
-                    1,
                     iout.as_mut_ptr(),
                     1,
                 ),
@@ -772,39 +785,22 @@ fn call(f: &mut Fmu, op: Op, member: usize, donor: &[u8]) -> Option<(&'static st
             ),
             (Version::Fmi3, Op::Get, 0) => (
                 "fmi3GetFloat64",
-                fmi3::get_values::<M>(
-                    c,
+                get_n(
                     fmi3::V,
+                    c,
                     &fmi3::FLOAT64,
                     vr_y.as_ptr(),
-                    1,
                     out.as_mut_ptr(),
                     1,
                 ),
             ),
             (Version::Fmi3, Op::Get, 1) => (
                 "fmi3GetInt32",
-                fmi3::get_values::<M>(
-                    c,
-                    fmi3::V,
-                    &fmi3::INT32,
-                    [N].as_ptr(),
-                    1,
-                    iout.as_mut_ptr(),
-                    1,
-                ),
+                get_n(fmi3::V, c, &fmi3::INT32, [N].as_ptr(), iout.as_mut_ptr(), 1),
             ),
             (Version::Fmi3, Op::Get, 2) => ("fmi3GetInt64", {
                 let mut x = [0i64];
-                fmi3::get_values::<M>(
-                    c,
-                    fmi3::V,
-                    &fmi3::INT64,
-                    [MODE].as_ptr(),
-                    1,
-                    x.as_mut_ptr(),
-                    1,
-                )
+                get_n(fmi3::V, c, &fmi3::INT64, [MODE].as_ptr(), x.as_mut_ptr(), 1)
             }),
             (Version::Fmi3, Op::Get, 3) => (
                 "fmi3GetBoolean",
@@ -812,11 +808,11 @@ fn call(f: &mut Fmu, op: Op, member: usize, donor: &[u8]) -> Option<(&'static st
             ),
             (Version::Fmi2, Op::Set, 0) => (
                 "fmi2SetReal",
-                fmi2::set_values::<M>(c, fmi2::V, &fmi2::REAL, vr_u.as_ptr(), 1, [1.0].as_ptr(), 1),
+                set_n(fmi2::V, c, &fmi2::REAL, vr_u.as_ptr(), [1.0].as_ptr(), 1),
             ),
             (Version::Fmi2, Op::Set, 1) => (
                 "fmi2SetInteger",
-                fmi2::set_values::<M>(c, fmi2::V, &fmi2::INTEGER, null(), 0, null::<c_int>(), 0),
+                set_n(fmi2::V, c, &fmi2::INTEGER, null(), null::<c_int>(), 0),
             ),
             (Version::Fmi2, Op::Set, 2) => (
                 "fmi2SetBoolean",
@@ -828,23 +824,15 @@ fn call(f: &mut Fmu, op: Op, member: usize, donor: &[u8]) -> Option<(&'static st
             ),
             (Version::Fmi3, Op::Set, 0) => (
                 "fmi3SetFloat64",
-                fmi3::set_values::<M>(
-                    c,
-                    fmi3::V,
-                    &fmi3::FLOAT64,
-                    vr_u.as_ptr(),
-                    1,
-                    [1.0].as_ptr(),
-                    1,
-                ),
+                set_n(fmi3::V, c, &fmi3::FLOAT64, vr_u.as_ptr(), [1.0].as_ptr(), 1),
             ),
             (Version::Fmi3, Op::Set, 1) => (
                 "fmi3SetInt32",
-                fmi3::set_values::<M>(c, fmi3::V, &fmi3::INT32, null(), 0, null::<i32>(), 0),
+                set_n(fmi3::V, c, &fmi3::INT32, null(), null::<i32>(), 0),
             ),
             (Version::Fmi3, Op::Set, 2) => (
                 "fmi3SetInt64",
-                fmi3::set_values::<M>(c, fmi3::V, &fmi3::INT64, null(), 0, null::<i64>(), 0),
+                set_n(fmi3::V, c, &fmi3::INT64, null(), null::<i64>(), 0),
             ),
             (Version::Fmi3, Op::Set, 3) => (
                 "fmi3SetString",
@@ -1116,12 +1104,11 @@ fn null_instance_is_an_error_without_callback() {
     unsafe {
         assert_eq!(fmi2::do_step::<M>(null_mut(), 0.0, 1.0, 1), ERROR);
         assert_eq!(
-            fmi2::get_values::<M>(
-                null_mut(),
+            get_n(
                 fmi2::V,
+                null_mut(),
                 &fmi2::REAL,
                 null(),
-                0,
                 null_mut::<f64>(),
                 0
             ),
@@ -1250,21 +1237,14 @@ fn argument_checks_name_function_and_variable() {
             (
                 Box::new(move |f| unsafe {
                     match f.version {
-                        Version::Fmi2 => fmi2::get_values::<M>(
-                            f.c,
-                            fmi2::V,
-                            &fmi2::REAL,
-                            null(),
-                            2,
-                            [0.0; 2].as_mut_ptr(),
-                            2,
-                        ),
-                        Version::Fmi3 => fmi3::get_values::<M>(
-                            f.c,
+                        Version::Fmi2 => {
+                            get_n(fmi2::V, f.c, &fmi2::REAL, null(), [0.0; 2].as_mut_ptr(), 2)
+                        }
+                        Version::Fmi3 => get_n(
                             fmi3::V,
+                            f.c,
                             &fmi3::FLOAT64,
                             null(),
-                            2,
                             [0.0; 2].as_mut_ptr(),
                             2,
                         ),
@@ -1282,21 +1262,19 @@ fn argument_checks_name_function_and_variable() {
             (
                 Box::new(move |f| unsafe {
                     match f.version {
-                        Version::Fmi2 => fmi2::get_values::<M>(
-                            f.c,
+                        Version::Fmi2 => get_n(
                             fmi2::V,
+                            f.c,
                             &fmi2::REAL,
                             [Y].as_ptr(),
-                            1,
                             null_mut::<f64>(),
                             1,
                         ),
-                        Version::Fmi3 => fmi3::get_values::<M>(
-                            f.c,
+                        Version::Fmi3 => get_n(
                             fmi3::V,
+                            f.c,
                             &fmi3::FLOAT64,
                             [Y].as_ptr(),
-                            1,
                             null_mut::<f64>(),
                             1,
                         ),
