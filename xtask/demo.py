@@ -9,6 +9,7 @@ error second order in the step.
 
 import argparse
 import csv
+import sys
 from pathlib import Path
 
 import matplotlib
@@ -17,6 +18,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from fmpy import simulate_fmu  # noqa: E402
+
+# The project's one workaround for fmpy 0.3.32's input-derivative buffer (README, fmpy).
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
+from spine_support import fix_fmpy_input_derivative_buffer  # noqa: E402
 
 G = 9.80665
 PLATEAU = 4.5 * G
@@ -37,28 +42,6 @@ OUTPUTS = [
     "validityExceeded",
     "peakLumbarLoad",
 ]
-
-
-def fix_fmpy_input_derivative_buffer():
-    """fmpy 0.3.32 sizes its input-derivative buffer for 9 inputs and then fails to assign the
-    derivative of our one input to it ("Can only assign sequence of same size"); give the buffer
-    the right size. Which values and slopes fmpy sends is unchanged."""
-    import fmpy.simulation as simulation
-
-    original = simulation.Input.__init__
-
-    def init(self, *args, **kwargs):
-        original(self, *args, **kwargs)
-        if getattr(self, "t", None) is None:
-            return
-        self.continuous = [
-            info._replace(derivatives=(info.derivatives._type_ * len(info.vrs))())
-            if len(info.derivatives) != len(info.vrs)
-            else info
-            for info in self.continuous
-        ]
-
-    simulation.Input.__init__ = init
 
 
 def input_table(version):

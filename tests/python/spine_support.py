@@ -53,13 +53,15 @@ def input_table(schedule):
     return np.array(schedule, dtype=dtype)
 
 
-def fix_fmpy_input_derivative_buffer(monkeypatch):
+def fix_fmpy_input_derivative_buffer(monkeypatch=None):
     """Works around an fmpy 0.3.32 bug that makes `set_input_derivatives=True` fail.
 
     fmpy's `Input` allocates the buffer for the input derivatives with room for 9 values whatever
     the number of continuous inputs, then assigns the derivatives of the actual inputs to it, which
     ctypes refuses unless there are exactly 9 ("Can only assign sequence of same size"). This
     resizes the buffer to the number of inputs; which values and slopes fmpy sends is unchanged.
+    With pytest's `monkeypatch` the fix ends with the test; without it (`cargo xtask demo`) it
+    holds for the process.
     """
     import fmpy.simulation as simulation
 
@@ -76,4 +78,7 @@ def fix_fmpy_input_derivative_buffer(monkeypatch):
             for info in self.continuous
         ]
 
-    monkeypatch.setattr(simulation.Input, "__init__", init)
+    if monkeypatch is None:
+        simulation.Input.__init__ = init
+    else:
+        monkeypatch.setattr(simulation.Input, "__init__", init)
