@@ -76,6 +76,32 @@ fn closed_form_z() -> f64 {
     10.0 * (1.0 + (-zeta * std::f64::consts::PI / (1.0 - zeta * zeta).sqrt()).exp())
 }
 
+/// Runs the random steps of `seed` through `step` (which sets the 10 g z input on the criteria
+/// and the spine FMUs, steps both from `t` by `h` and gives the criteria's OUTPUTS) and checks
+/// every output after every step against the core fed the same steps, bit for bit.
+fn steps_as_the_core(seed: u64, mut step: impl FnMut(f64, f64) -> Vec<f64>) {
+    let mut core = Criteria::default();
+    let mut t = 0.0;
+    for (k, h) in steps(seed).into_iter().enumerate() {
+        let got = step(t, h);
+        core.advance([0.0, 0.0, 10.0 * G], [0.0; 3], h).unwrap();
+        t += h;
+        for ((name, g), w) in OUTPUTS.iter().zip(&got).zip(expected(&core)) {
+            assert_eq!(
+                g.to_bits(),
+                w.to_bits(),
+                "{name} after step {k}: {g} vs {w}"
+            );
+        }
+    }
+}
+
+/// maxDRz of the 10 g step: the closed form to 1e-9, the spine FMU's DRI to 1e-12.
+fn is_the_closed_form_and_the_spine_dri(max_drz: f64, dri: f64) {
+    assert!((max_drz - closed_form_z()).abs() < 1e-9, "{max_drz}");
+    assert!((max_drz - dri).abs() < 1e-12, "{max_drz} vs {dri}");
+}
+
 #[test]
 fn fmi2_10g_step_is_the_closed_form_the_spine_dri_and_the_core() {
     let (Some(path), Some(spine_path)) = (
@@ -99,31 +125,20 @@ fn fmi2_10g_step_is_the_closed_form_the_spine_dri_and_the_core() {
         i.enter_initialization_mode().unwrap();
         i.exit_initialization_mode().unwrap();
     }
-    let mut core = Criteria::default();
-    let mut t = 0.0;
-    for (k, h) in steps(3).into_iter().enumerate() {
+    steps_as_the_core(3, |t, h| {
         inst.set_real(&[input], &[10.0 * G]).unwrap();
         spine.set_real(&[base], &[10.0 * G]).unwrap();
         inst.do_step(t, h, true).unwrap();
         spine.do_step(t, h, true).unwrap();
-        core.advance([0.0, 0.0, 10.0 * G], [0.0; 3], h).unwrap();
-        t += h;
         let mut got = vec![0.0; vrs.len()];
         inst.get_real(&vrs, &mut got).unwrap();
-        for ((name, g), w) in OUTPUTS.iter().zip(&got).zip(expected(&core)) {
-            assert_eq!(
-                g.to_bits(),
-                w.to_bits(),
-                "{name} after step {k}: {g} vs {w}"
-            );
-        }
-    }
+        got
+    });
     let mut out = [0.0; 1];
     inst.get_real(&[vr2(&import, "maxDRz")], &mut out).unwrap();
     let mut dri = [0.0; 1];
     spine.get_real(&[dri_vr], &mut dri).unwrap();
-    assert!((out[0] - closed_form_z()).abs() < 1e-9, "{}", out[0]);
-    assert!((out[0] - dri[0]).abs() < 1e-12, "{} vs {}", out[0], dri[0]);
+    is_the_closed_form_and_the_spine_dri(out[0], dri[0]);
 }
 
 #[test]
@@ -152,32 +167,21 @@ fn fmi3_10g_step_is_the_closed_form_the_spine_dri_and_the_core() {
     inst.exit_initialization_mode().unwrap();
     spine.enter_initialization_mode(None, 0.0, None).unwrap();
     spine.exit_initialization_mode().unwrap();
-    let mut core = Criteria::default();
-    let mut t = 0.0;
-    for (k, h) in steps(4).into_iter().enumerate() {
+    steps_as_the_core(4, |t, h| {
         inst.set_float64(&[input], &[10.0 * G]).unwrap();
         spine.set_float64(&[base], &[10.0 * G]).unwrap();
         do_step3(&mut inst, t, h).unwrap();
         do_step3(&mut spine, t, h).unwrap();
-        core.advance([0.0, 0.0, 10.0 * G], [0.0; 3], h).unwrap();
-        t += h;
         let mut got = vec![0.0; vrs.len()];
         inst.get_float64(&vrs, &mut got).unwrap();
-        for ((name, g), w) in OUTPUTS.iter().zip(&got).zip(expected(&core)) {
-            assert_eq!(
-                g.to_bits(),
-                w.to_bits(),
-                "{name} after step {k}: {g} vs {w}"
-            );
-        }
-    }
+        got
+    });
     let mut out = [0.0; 1];
     inst.get_float64(&[vr3(&import, "maxDRz")], &mut out)
         .unwrap();
     let mut dri = [0.0; 1];
     spine.get_float64(&[dri_vr], &mut dri).unwrap();
-    assert!((out[0] - closed_form_z()).abs() < 1e-9, "{}", out[0]);
-    assert!((out[0] - dri[0]).abs() < 1e-12, "{} vs {}", out[0], dri[0]);
+    is_the_closed_form_and_the_spine_dri(out[0], dri[0]);
 }
 
 /// A three-axis input that changes at every step.
