@@ -621,6 +621,68 @@ mod tests {
     }
 
     #[test]
+    fn only_fmi_3_0_descriptions_are_read() {
+        assert!(fmi_version_is_3_0(Some("3.0")).is_ok());
+        assert!(message(fmi_version_is_3_0(Some("2.0"))).contains("must be \"3.0\""));
+        assert!(fmi_version_is_3_0(None).is_err());
+    }
+
+    #[test]
+    fn units_come_only_through_declared_types() {
+        let plain = attrs(None, None);
+        assert!(units_only_through_declared_types("x", VarType::Float64, &plain).is_ok());
+        let with_unit: raw::VarAttrs =
+            quick_xml::de::from_str(r#"<Float64 name="x" unit="m"/>"#).unwrap();
+        let r = units_only_through_declared_types("x", VarType::Float64, &with_unit);
+        assert!(message(r).contains("variable x: give unit"));
+    }
+
+    #[test]
+    fn fmi2_array_elements_may_not_collide() {
+        let mut arr = var("s", 10, Causality::Output);
+        arr.len = 3;
+        arr.is_array = true;
+        let next = var("y", 13, Causality::Output);
+        assert!(fmi2_scalars_are_unique(&[arr.clone(), next]).is_ok());
+        let inside = var("y", 12, Causality::Output);
+        let r = fmi2_scalars_are_unique(&[arr, inside]);
+        assert!(message(r).contains("value reference 12 would be used by both"));
+    }
+
+    #[test]
+    fn outputs_are_listed_once_in_order() {
+        let vars = [
+            var("a", 1, Causality::Output),
+            var("b", 2, Causality::Output),
+        ];
+        let u = |vr: u32| Unknown {
+            value_reference: vr,
+            dependencies: Some(vec![]),
+        };
+        assert!(outputs_are_listed_in_order(&vars, &[u(1), u(2)]).is_ok());
+        assert!(outputs_are_listed_in_order(&vars, &[u(2), u(1)]).is_err());
+        assert!(outputs_are_listed_in_order(&vars, &[u(1)]).is_err());
+    }
+
+    #[test]
+    fn initial_unknowns_are_the_calculated_outputs_and_parameters() {
+        let mut exact = var("e", 2, Causality::Output);
+        exact.initial = Initial::Exact;
+        let vars = [
+            var("y", 1, Causality::Output),
+            exact,
+            var("p", 3, Causality::CalculatedParameter),
+        ];
+        let u = |vr: u32| Unknown {
+            value_reference: vr,
+            dependencies: None,
+        };
+        assert!(initial_unknowns_are_listed(&vars, &[u(3), u(1)]).is_ok());
+        assert!(initial_unknowns_are_listed(&vars, &[u(1)]).is_err());
+        assert!(initial_unknowns_are_listed(&vars, &[u(1), u(2), u(3)]).is_err());
+    }
+
+    #[test]
     fn exactly_one_independent_variable_is_required() {
         let time = var("time", 0, Causality::Independent);
         let y = var("y", 1, Causality::Output);
