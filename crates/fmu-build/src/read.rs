@@ -41,8 +41,8 @@ fn required(value: &Option<String>, missing: &str) -> Result<String, Error> {
     value.clone().ok_or_else(|| Error(missing.into()))
 }
 
-/// The whole description, section by section, in the order the rules were always applied (so
-/// that a description with several faults is refused for the same one).
+/// The whole description, section by section, the rules in a fixed order (so that a description
+/// with several faults is always refused for the same one: the first in this order).
 pub(crate) fn description(root: &raw::Root, xml: &str) -> Result<Description, Error> {
     checks::fmi_version_is_3_0(root.fmi_version.as_deref())?;
     let model_name = root
