@@ -188,10 +188,10 @@ def fit_csv(spine, path, args, out, plt):
     ax.plot(t * 1e3, head / G, ".", ms=2, label="measured head")
     ax.plot(t * 1e3, model / G, "-", label="fitted model")
     ax.plot(t * 1e3, base / G, "k:", label="measured input")
-    ax.set_title(describe(spine, e, eta), fontsize=8)
+    ax.set_title(describe(spine, e, eta), fontsize=9)
     ax.set_xlabel("time [ms]")
     ax.set_ylabel("acceleration [g]")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=9)
     fig.tight_layout()
     fig.savefig(out / "csv_overlay.png")
     result = dict(csv=str(path), youngsModulus=e, viscosity=eta, error=err,
@@ -226,7 +226,7 @@ def fit_clean(spine, args, out, ax, plateau, rise):
     print(f"Clean: {describe(spine, e, eta)}; off by {e / E_TRUE - 1:+.2e}, "
           f"{eta / ETA_TRUE - 1:+.2e}; area error {err:.2e} ({fitter.runs} FMU runs, {secs:.1f} s)")
     plot_fit(ax, t, head, fitter.model(e, eta), base)
-    ax.set_title(f"clean: E {e / E_TRUE - 1:+.1e}, visc. {eta / ETA_TRUE - 1:+.1e} off", fontsize=8)
+    ax.set_title(f"clean: E {e / E_TRUE - 1:+.1e}, visc. {eta / ETA_TRUE - 1:+.1e} off", fontsize=9)
     return dict(youngsModulus=e, viscosity=eta, error=err, runs=fitter.runs, seconds=secs,
                 rel_err_youngsModulus=e / E_TRUE - 1, rel_err_viscosity=eta / ETA_TRUE - 1)
 
@@ -281,7 +281,7 @@ def fit_noisy(spine, args, ax, plateau, rise):
         noisy["seeds"] = noise_seeds(spine, args, plateau, rise)
     plot_fit(ax, t, head, model, base)
     ax.set_title(f"1 % noise: E {e / E_TRUE - 1:+.2%} ± {se:.2%}, "
-                 f"visc. {eta / ETA_TRUE - 1:+.1%} ± {seta:.1%}", fontsize=8)
+                 f"visc. {eta / ETA_TRUE - 1:+.1%} ± {seta:.1%}", fontsize=9)
     return noisy
 
 
@@ -303,7 +303,7 @@ def fit_overshoot(spine, args, ax, plateau, rise):
     ax.plot(t * 1e3, np.interp(t, *zip(*ramp(plateau, rise))) / G,
             "c:", lw=0.8, label="ideal ramp")
     ax.set_title(f"10 % overshoot, ideal-ramp fit: E {e2 / E_TRUE - 1:+.1%}, "
-                 f"visc. {eta2 / ETA_TRUE - 1:+.1%}", fontsize=8)
+                 f"visc. {eta2 / ETA_TRUE - 1:+.1%}", fontsize=9)
     return dict(measured_input=dict(youngsModulus=e1, viscosity=eta1),
                 ideal_ramp=dict(youngsModulus=e2, viscosity=eta2, error=err2),
                 bias_youngsModulus=e2 / E_TRUE - 1, bias_viscosity=eta2 / ETA_TRUE - 1)
@@ -314,7 +314,7 @@ def demo(spine, args, out, plt):
     rise = 0.05
     summary = dict(truth=dict(youngsModulus=E_TRUE, viscosity=ETA_TRUE),
                    start=dict(youngsModulus=E_START, viscosity=ETA_START))
-    fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
+    fig, axes = plt.subplots(1, 3, figsize=(12, 4.6))
     print(f"Truth: {describe(spine, E_TRUE, ETA_TRUE)}; start: {describe(spine, E_START, ETA_START)}")
     summary["clean"] = fit_clean(spine, args, out, axes[0], plateau, rise)
     summary["noisy"] = fit_noisy(spine, args, axes[1], plateau, rise)
@@ -322,7 +322,8 @@ def demo(spine, args, out, plt):
     for ax in axes:
         ax.set_xlabel("time [ms]")
         ax.set_ylabel("acceleration [g]")
-        ax.legend(fontsize=6, loc="lower right")
+        # Below the axes: inside, the legend covers the curves.
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.18), ncol=2)
         ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(out / "overlay.png")
@@ -357,7 +358,7 @@ def family(spine, args, out, plt):
                   f"fit E {e_m / E_TRUE - 1:+.1%}, visc. {eta_m / ETA_TRUE - 1:+.1%}", flush=True)
     lbf = spine.units("youngsModulus")
     poise = spine.units("viscosity")
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5.2))
     for rate in rates:
         sel = [r for r in rows if r["onset_g_s"] == rate]
         x = [r["level_g"] for r in sel]
@@ -382,10 +383,10 @@ def family(spine, args, out, plt):
     axes[1].set_yscale("log")
     axes[1].set_title("Fitted viscosity against onset rate (cf. Fig. 7)", fontsize=9)
     for ax in axes:
-        ax.legend(fontsize=6)
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
         ax.grid(alpha=0.3)
     fig.suptitle(f"Synthetic family: 1 % noise, overshoot 10 % x level/10 g (our choice); squares: "
-                 f"fits with the measured input", fontsize=8)
+                 f"fits with the measured input", fontsize=9)
     fig.tight_layout()
     fig.savefig(out / "family.png")
     plt.close(fig)
