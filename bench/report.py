@@ -157,33 +157,48 @@ def plots(results, out_dir):
     import matplotlib.pyplot as plt
 
     out_dir = Path(out_dir)
-    fig, ax = plt.subplots(figsize=(8, 5.5))
-    series = [("ours: spine FMU, compiled host loop", results["host"]["accuracy"], "o-", "C0"),
-              ("ours: spine FMU through fmpy", results.get("acc_fmpy", []), "o:", "C4"),
-              ("numpy method of characteristics", results["acc_numpy"], "s--", "C1")]
+    fig, ax = plt.subplots(figsize=(10.5, 5.5))
+    # Where each series writes its N labels, so that series whose points meet (the FMU through
+    # the compiled loop and through fmpy, at large N) do not write over each other; the two
+    # method-of-lines series cross, so they label their first and last N only, beside the ends.
+    left_below = dict(xytext=(-5, -4), ha="right", va="top")
+    right_above = dict(xytext=(5, 3), ha="left", va="bottom")
+    series = [("ours: spine FMU, compiled host loop", results["host"]["accuracy"], "o-", "C0",
+               left_below),
+              ("ours: spine FMU through fmpy", results.get("acc_fmpy", []), "o:", "C4",
+               right_above),
+              ("numpy method of characteristics", results["acc_numpy"], "s--", "C1",
+               right_above)]
     for method, color in (("BDF", "C2"), ("LSODA", "C3")):
         mol = results.get(f"acc_mol_{method}")
         if mol:
-            series.append((f"method of lines + scipy {method}", mol["rows"], "^-", color))
-    for label, rows, style, color in series:
+            series.append((f"method of lines + scipy {method}", mol["rows"], "^-", color, None))
+    for label, rows, style, color, place in series:
         rows = [r for r in rows if r.get("max_error") is not None]
         if not rows:
             continue
         xs = [r["cpu_seconds"] for r in rows]
         ys = [r["max_error"] for r in rows]
         ax.loglog(xs, ys, style, color=color, label=label)
-        for r in rows:
-            ax.annotate(str(r["cells"]), (r["cpu_seconds"], r["max_error"]), fontsize=7,
-                        xytext=(3, 3), textcoords="offset points", color=color)
+        if place is None:
+            ends = (dict(xytext=(-6, 0), ha="right", va="center"),
+                    dict(xytext=(6, 0), ha="left", va="center"))
+            labelled = [(rows[0], ends[0]), (rows[-1], ends[1])]
+        else:
+            labelled = [(r, place) for r in rows]
+        for r, where in labelled:
+            ax.annotate(str(r["cells"]), (r["cpu_seconds"], r["max_error"]), fontsize=9,
+                        textcoords="offset points", color=color, **where)
     for t in TARGETS:
         ax.axhline(t, color="grey", lw=0.8, ls=":")
-        ax.text(ax.get_xlim()[0], t, f" {t:.0e}", va="bottom", fontsize=8, color="grey")
-    ax.set_xlabel("CPU time of one 0.3 s run [s]")
-    ax.set_ylabel("max |head acceleration error| / plateau")
+        ax.text(0.995, t, f"target {t:.0e} ", va="bottom", ha="right", fontsize=9, color="grey",
+                transform=ax.get_yaxis_transform())
+    ax.set_xlabel("CPU time of one 0.3 s run [s]", fontsize=11)
+    ax.set_ylabel("max |head acceleration error| / plateau", fontsize=11)
     ax.set_title("Maxwell spine, 4.5 g ramp (rise 0.05 s): error against CPU time\n"
                  "(labels: number of cells N)")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=9, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     fig.savefig(out_dir / "bench_error_vs_cpu.png", dpi=110)
     plt.close(fig)
@@ -232,11 +247,10 @@ def cost_per_sim_second(row):
     return ns * 1e-9 * (n + 1) * steps_per_second
 
 
-def render(results, img_prefix=""):
+def _preamble(L, results, img_prefix):
+    """The title, where the page comes from, the machine and the commands."""
     m = results["machine"]
-    host = results["host"]
     q = " (quick run: small sizes, few repetitions)" if results["quick"] else ""
-    L = []
     L.append("# Benchmarks" + q)
     L.append("")
     if img_prefix:
@@ -261,6 +275,10 @@ def render(results, img_prefix=""):
     L.extend(results["commands"])
     L.append("```")
     L.append("")
+
+
+def _targets(L, results, img_prefix):
+    """## Targets: each target, its measured value and the verdict."""
     L.append("## Targets")
     L.append("")
     L.append("| target | measured | verdict |")
@@ -268,6 +286,10 @@ def render(results, img_prefix=""):
     for t, meas, verdict in headline(results):
         L.append(f"| {t} | {meas} | {verdict} |")
     L.append("")
+
+
+def _core_throughput(L, results, img_prefix):
+    """## Core throughput: `cargo bench --bench rod`, the reference loops, the CPU-time figures."""
     L.append("## Core throughput (`cargo bench --bench rod`)")
     L.append("")
     L.append("One cell update is one node advanced by one internal step `dt = dx/c`, with both "
@@ -309,6 +331,11 @@ def render(results, img_prefix=""):
     L.append("")
     L.append(f"![throughput]({img_prefix}bench_throughput.png)")
     L.append("")
+
+
+def _fmi_overhead(L, results, img_prefix):
+    """## FMI overhead: the compiled host loop and fmpy against the bare core and the no-op FMU."""
+    host = results["host"]
     L.append("## FMI overhead at N = 100, 1 ms communication step")
     L.append("")
     L.append("Compiled host loop (`cargo bench --bench fmi_host`: the `fmi` crate loads the "
@@ -384,6 +411,10 @@ def render(results, img_prefix=""):
                  "overhead (the no-op FMU's whole step costs "
                  f"{_fmt_s(oh['no-op FMI 2.0'] * 1e-9)} in the compiled host).")
     L.append("")
+
+
+def _peers(L, results, img_prefix):
+    """## Peers: the same answer first, then the cost of the numpy and PythonFMU peers."""
     L.append("## Peers")
     L.append("")
     c = results["checks"]
@@ -415,6 +446,11 @@ def render(results, img_prefix=""):
         else:
             L.append(f"| {n} | {_fmt_s(v)} | {_fmt_s(ours)} | {v / ours:.0f} |")
     L.append("")
+
+
+def _accuracy_per_cost(L, results, img_prefix):
+    """## Accuracy per cost: the FMU, numpy and the method of lines."""
+    host = results["host"]
     L.append("## Accuracy per cost")
     L.append("")
     L.append(f"Head acceleration on the paper's 4.5 g ramp (rise 0.05 s, paper constants) at "
@@ -473,6 +509,11 @@ def render(results, img_prefix=""):
                  + ". The peers' answers are compared with the FMU's on the grid (communication "
                  "steps of 3 internal steps), where that correction does not apply.")
     L.append("")
+
+
+def _real_time(L, results, img_prefix):
+    """## Real time: CPU per simulated second per grid size."""
+    host = results["host"]
     L.append("## Real time (spine FMU, FMI 2.0, compiled host loop, 1 ms steps)")
     L.append("")
     L.append("| N | simulated | CPU | real-time factor |")
@@ -481,6 +522,10 @@ def render(results, img_prefix=""):
         L.append(f"| {r['cells']} | {r['sim_seconds']:.3g} s | {_fmt_s(r['cpu_seconds'])} | "
                  f"{r['sim_seconds'] / r['cpu_seconds']:.3g} |")
     L.append("")
+
+
+def _scale(L, results, img_prefix):
+    """## Scale: the Dask sweep."""
     L.append("## Scale (Dask sweep, `examples/sweep.py`)")
     L.append("")
     s = results.get("sweep")
@@ -504,6 +549,14 @@ def render(results, img_prefix=""):
     L.append("")
     L.append(f"Whole benchmark run: {results['wall_seconds'] / 60:.1f} min wall time.")
     L.append("")
+
+
+def render(results, img_prefix=""):
+    """The report as Markdown; `img_prefix` is the path of its pictures from the page."""
+    L = []
+    for section in (_preamble, _targets, _core_throughput, _fmi_overhead, _peers,
+                    _accuracy_per_cost, _real_time, _scale):
+        section(L, results, img_prefix)
     return "\n".join(L)
 
 
