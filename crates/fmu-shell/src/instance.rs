@@ -230,6 +230,9 @@ pub struct Instance<M: Model> {
     stop_time: Option<f64>,
     scratch: Scratch,
     last_message: String,
+    /// The message of the error that entered the Error state, repeated when a later call is
+    /// refused there.
+    failure: String,
     /// See [`Instance::resolve`].
     targets: Vec<(u32, u32)>,
 }
@@ -252,6 +255,7 @@ impl<M: Model> Instance<M> {
                 int: vec![0; max_len],
             },
             last_message: String::new(),
+            failure: String::new(),
             targets: targets(M::INFO.variables, version),
         }
     }
@@ -285,8 +289,8 @@ impl<M: Model> Instance<M> {
         self.state.name(self.version)
     }
 
-    /// Logs through the host's callback. Errors are always reported, and in FMI 2.0 Warnings
-    /// too; the rest only when logging is on and the category is enabled.
+    /// Logs through the host's callback. Errors and Discards are always reported, and in FMI
+    /// 2.0 Warnings too; the rest only when logging is on and the category is enabled.
     pub fn log(&mut self, status: Status, category: &str, message: &str) {
         self.last_message.clear();
         self.last_message.push_str(message);
@@ -295,7 +299,10 @@ impl<M: Model> Instance<M> {
             // a Warning, which says the results left the model's validity, still reaches the
             // host with logging off. FMI 3.0's switches all logging ("the logMessage callback
             // function is not called"): there the outputs say it.
-            let warning_anyway = status == Status::Warning && self.version == Version::Fmi2;
+            // A Discard refuses a step or a value, which must never be silent: reported like an
+            // Error.
+            let warning_anyway = (status == Status::Warning && self.version == Version::Fmi2)
+                || status == Status::Discard;
             if !self.logging_on && !warning_anyway {
                 return;
             }
@@ -316,6 +323,9 @@ impl<M: Model> Instance<M> {
     /// Logs an error, enters the Error state and returns Error.
     pub fn error(&mut self, message: String) -> Status {
         self.log(Status::Error, "logStatusError", &message);
+        if self.state != State::Error {
+            self.failure = message;
+        }
         self.state = State::Error;
         Status::Error
     }
@@ -332,6 +342,14 @@ impl<M: Model> Instance<M> {
         }
         if table::is_allowed(self.version, op, self.state) {
             Ok(())
+        } else if self.state == State::Error {
+            let m = format!(
+                "{f}: not allowed in state {}: an earlier call failed ({}); only a reset or \
+                 freeing the instance leaves this state",
+                self.state_name(),
+                self.failure
+            );
+            Err(self.error(m))
         } else {
             Err(self.error(format!("{f}: not allowed in state {}", self.state_name())))
         }

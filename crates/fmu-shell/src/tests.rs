@@ -1028,10 +1028,22 @@ fn state_table_every_function_every_state() {
                         );
                     } else {
                         assert_eq!(status, ERROR, "{name} in {state:?} was accepted");
-                        assert_eq!(
-                            f.last(),
-                            format!("{name}: not allowed in state {}", state.name(version))
-                        );
+                        let refused =
+                            format!("{name}: not allowed in state {}", state.name(version));
+                        if state == State::Error {
+                            // It says why the instance is there and what leaves the state.
+                            assert!(f.last().starts_with(&refused), "{}", f.last());
+                            assert!(
+                                f.last().contains("an earlier call failed ("),
+                                "{}",
+                                f.last()
+                            );
+                            assert!(f.last().ends_with(
+                                "only a reset or freeing the instance leaves this state"
+                            ));
+                        } else {
+                            assert_eq!(f.last(), refused);
+                        }
                         assert_eq!(f.state(), State::Error);
                         let (_, cat, msg) = f.log.entries.last().unwrap().clone();
                         assert_eq!((cat.as_str(), msg), ("logStatusError", f.last()));
@@ -1545,6 +1557,14 @@ fn debug_logging_filters_everything_but_errors() {
     );
     assert_eq!(f.set_real(&[77], &[1.0]), ERROR);
     assert_eq!(f.log.entries.len(), n + 1, "errors are always reported");
+    let mut d = Fmu::in_state(Version::Fmi3, State::StepMode);
+    assert_eq!(
+        unsafe { fmi3::set_debug_logging::<M>(d.c, 0, 0, null()) },
+        OK
+    );
+    let before = d.log.entries.len();
+    assert_eq!(d.set_real(&[U], &[f64::NAN]), DISCARD);
+    assert_eq!(d.log.entries.len(), before + 1, "so are refused values");
     let unknown = [CString::new("logNothing").unwrap()];
     let p = [unknown[0].as_ptr()];
     let g = Fmu::in_state(Version::Fmi3, State::StepMode);
