@@ -14,7 +14,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ViscoelasticSpine"
-  instantiationToken="{863b4e01-8242-56c0-aec2-618970551693}"
+  instantiationToken="{1d31e278-3350-0308-abdc-56f36fa0885d}"
   description="Viscoelastic (Maxwell) rod model of the human spine under +Gz base acceleration (1968): head acceleration, stress along the spine, compression and peaks"
   author="ViscoelasticSpine developers"
   version="0.1.0"
@@ -200,7 +200,7 @@
       description="Gravity acts on the rod and the head from the static 1 g state (the occupant seated); stresses and strains are then totals. Elastic and StandardLinearSolid only (the Maxwell rod has no static state)"/>
     <Boolean name="rateDependentViscosity" valueReference="39" causality="parameter" variability="fixed"
       start="false"
-      description="True: the Maxwell dashpot's viscosity falls with its strain rate r (the Cross law viscosity / (1 + (|r| / halfViscosityStrainRate)^viscosityRateExponent)); false: the linear dashpot (Maxwell material and a free head only)"/>
+      description="True: the Maxwell dashpot's viscosity falls with its strain rate r (the Cross law viscosity / (1 + (|r| / halfViscosityStrainRate)^viscosityRateExponent)); false: the linear dashpot (Maxwell and StandardLinearSolid, the latter's Maxwell arm; a free head only)"/>
     <Float64 name="halfViscosityStrainRate" valueReference="40" causality="parameter" variability="fixed"
       declaredType="StrainRate" start="1" min="1e-06" max="1e+15"
       description="The dashpot strain rate at which the rate-dependent viscosity has fallen to half, 1e-6 ... 1e15 1/s"/>

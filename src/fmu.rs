@@ -583,6 +583,10 @@ impl Model for SpineModel {
         if !self.resolution_warned && dt > RESOLUTION_FRACTION * relaxation {
             self.resolution_warned = true;
             let what = match p.material {
+                Material::StandardLinearSolid if p.cross_law() => {
+                    "of the Maxwell arm's rate-dependent dashpot (its tangent viscosity/\
+                     (youngsModulus - equilibriumModulus) at the largest strain rate so far)"
+                }
                 Material::StandardLinearSolid => {
                     "viscosity/(youngsModulus - equilibriumModulus) of the Maxwell arm"
                 }

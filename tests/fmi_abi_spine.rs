@@ -1028,13 +1028,40 @@ fn rate_dependent_viscosity_through_both_versions() {
             );
         }
         assert!((s.get(HEAD_ACC) - linear).abs() > 0.1, "the law must show");
-        // The standard linear solid does not have it yet: refused at initialization.
+        // The standard linear solid's arm has it too, the same bits as the core's.
         let mut t = Slave::new(v);
         assert_eq!(t.set_bool(RATE, true), OK);
         assert_eq!(t.set_int(MATERIAL, 3), OK);
         t.init();
-        assert_eq!(t.exit_init(), ERROR);
-        assert!(t.last().contains("Maxwell material only"), "{}", t.last());
+        assert_eq!(t.exit_init(), OK, "{}", t.last());
+        let mut sls = Rod::new(RodParams {
+            rate_dependent_viscosity: true,
+            material: Material::StandardLinearSolid,
+            ..RodParams::default()
+        })
+        .unwrap();
+        for k in 0..100 {
+            let u = ramp(f64::from(k) * 1e-3);
+            t.set(BASE, u);
+            sls.set_input(u, 0.0).unwrap();
+            assert_eq!(t.step(1e-3), OK, "{}", t.last());
+            sls.advance(1e-3).unwrap();
+            assert_eq!(
+                t.get(HEAD_ACC).to_bits(),
+                sls.outputs().head_acceleration.to_bits()
+            );
+            assert_eq!(
+                t.stress().map(f64::to_bits),
+                sls.outputs().stress.map(f64::to_bits)
+            );
+        }
+        // The elastic rod has no dashpot: refused at initialization.
+        let mut e = Slave::new(v);
+        assert_eq!(e.set_bool(RATE, true), OK);
+        assert_eq!(e.set_int(MATERIAL, 1), OK);
+        e.init();
+        assert_eq!(e.exit_init(), ERROR);
+        assert!(e.last().contains("needs a dashpot"), "{}", e.last());
     }
 }
 
@@ -1062,6 +1089,30 @@ fn the_resolution_warning_follows_the_smallest_effective_relaxation_time() {
         }
         assert!(warned.is_some(), "no resolution warning");
         assert!(s.last().contains("rate-dependent dashpot"), "{}", s.last());
+        // The same in the standard linear solid's arm, naming the arm.
+        let mut a = Slave::new(v);
+        logging_on(&a, v);
+        assert_eq!(a.set_bool(39, true), OK);
+        assert_eq!(a.set(40, 1e-3), OK);
+        assert_eq!(a.set(41, 0.9), OK);
+        assert_eq!(a.set_int(CELLS, 10), OK);
+        assert_eq!(a.set_int(MATERIAL, 3), OK);
+        a.init();
+        assert_eq!(a.exit_init(), OK, "{}", a.last());
+        let mut arm_warned = false;
+        for k in 0..100 {
+            a.set(BASE, 10.0 * G * (f64::from(k) * 1e-3 / 0.02).min(1.0));
+            if a.step(1e-3) == WARNING && a.last().contains("relaxation") {
+                arm_warned = true;
+                break;
+            }
+        }
+        assert!(arm_warned, "no resolution warning for the arm");
+        assert!(
+            a.last().contains("arm's rate-dependent dashpot"),
+            "{}",
+            a.last()
+        );
         // The linear dashpot under the same input stays resolved.
         let mut l = Slave::new(v);
         logging_on(&l, v);

@@ -217,8 +217,14 @@ impl Grid {
     fn fields(&self) -> (bool, bool) {
         (
             self.coeffs.mem.is_some() || self.coeffs.cross.is_some(),
-            matches!(self.coeffs.strain, law::Strain::Viscous { .. }),
+            matches!(self.coeffs.strain, law::Strain::Viscous { .. }) || self.arm(),
         )
+    }
+
+    /// Whether the rate-dependent dashpot sits in the standard linear solid's arm: then the
+    /// acceleration pair carries a memory field `f` too (see `law::cross`).
+    fn arm(&self) -> bool {
+        self.coeffs.cross.is_some_and(|x| x.arm.is_some())
     }
 
     /// The velocity pair's shift over one internal step for the base's increment `dv`.
@@ -678,9 +684,9 @@ impl Rod {
             grid,
             kernel: Kernel::detect(),
             acc: [
-                Pair::at_rest(grid.nodes, memory, false),
-                Pair::at_rest(grid.nodes, memory, false),
-                Pair::at_rest(grid.nodes, memory, false),
+                Pair::at_rest(grid.nodes, memory, grid.arm()),
+                Pair::at_rest(grid.nodes, memory, grid.arm()),
+                Pair::at_rest(grid.nodes, memory, grid.arm()),
             ],
             cur: 0,
             st: Scalars::REST,
@@ -715,7 +721,10 @@ impl Rod {
             let x = node_position(&grid, &p, i);
             let s = -p.density * GRAVITY * (p.length - x) - head_stress;
             (lat.u[i], lat.d[i]) = (c.r * s, -c.r * s);
-            if let Some(w) = lat.w.get_mut(i) {
+            if grid.arm() {
+                // At rest the dashpot's rate is 0 and its arm's stress m + (1 - theta) s too.
+                (lat.w[i], lat.f[i]) = (0.0, -(1.0 - theta) * s);
+            } else if let Some(w) = lat.w.get_mut(i) {
                 *w = -c.r * (1.0 - theta) * s;
             }
         }
@@ -1198,7 +1207,10 @@ impl Rod {
     fn stress_at(&self, lat: &Pair, i: usize) -> f64 {
         let c = &self.grid.coeffs;
         match &c.cross {
-            Some(x) => x.stress(lat.u[i], lat.d[i], lat.w[i]),
+            Some(x) => match &x.arm {
+                Some(arm) => arm.stress(x, lat.u[i], lat.d[i], lat.w[i]),
+                None => x.stress(lat.u[i], lat.d[i], lat.w[i]),
+            },
             None => c.q(lat.u[i], lat.d[i]),
         }
     }
@@ -1237,7 +1249,13 @@ impl Rod {
         let lat = &self.acc[self.cur];
         match &self.grid.coeffs.cross {
             Some(x) => (0..self.grid.nodes)
-                .map(|i| x.stress_rate(lat.u[i], lat.d[i], law::cross::Cross::share(lat.w[i])))
+                .map(|i| {
+                    let q = law::cross::Cross::share(lat.w[i]);
+                    match &x.arm {
+                        Some(arm) => arm.stress_rate(x, lat.u[i], lat.d[i], lat.f[i], q),
+                        None => x.stress_rate(lat.u[i], lat.d[i], q),
+                    }
+                })
                 .collect(),
             None => self.q_profile(lat),
         }
@@ -1251,7 +1269,7 @@ impl Rod {
             Some(x) => {
                 // The lockstep leaves nothing pending: the current lattice's p is in.
                 let q = law::cross::Cross::share(self.vel.borrow().st.peak_rate_power);
-                x.slope(q) * x.inv_e
+                x.slope(q) * x.inv_arm
             }
             None => self.params.relaxation_time(),
         }
@@ -1386,6 +1404,9 @@ impl Rod {
     fn provisional_stress(&self, lat: &Pair, i: usize, dv: f64) -> f64 {
         let n = self.grid.nodes - 1;
         let c = &self.grid.coeffs;
+        if let Some((x, arm)) = c.cross.and_then(|x| x.arm.map(|a| (x, a))) {
+            return self.arm_provisional_stress(&x, &arm, lat, i, dv);
+        }
         if let Some(x) = &c.cross {
             // The kernel's arrival and solve for one node (the acceleration lattice at the same
             // grid time holds the node's p).
@@ -1419,6 +1440,11 @@ impl Rod {
     fn next_head(&self, lat: &Pair, dv: f64) -> (f64, f64) {
         let n = self.grid.nodes - 1;
         let (c, head) = (&self.grid.coeffs, self.grid.head);
+        if let Some((x, arm)) = c.cross.and_then(|x| x.arm.map(|a| (x, a))) {
+            // The acceleration lattice, or the velocity pair's (both carry a memory field).
+            let of_acc = std::ptr::eq(lat, &self.acc[self.cur]);
+            return (self.arm_next_head(&x, &arm, of_acc, lat, dv), 0.0);
+        }
         if let Some(x) = &c.cross {
             // A free head: p' is the arrival, s' = 0. The velocity lattice carries the rate in
             // w and a viscous-strain field; the acceleration lattice carries p in w.
@@ -1436,14 +1462,85 @@ impl Rod {
         (head.p(u, arriving), q)
     }
 
+    /// `p` of the head node of `lat`: `(u + d) / 2`, which the free head's `d` is but for the
+    /// dashpot in the standard linear solid's arm (its head has `u - d = (1 - theta) dx r`).
+    fn head_p(&self, lat: &Pair) -> f64 {
+        let n = self.grid.nodes - 1;
+        if self.grid.arm() {
+            0.5 * (lat.u[n] + lat.d[n])
+        } else {
+            self.grid.head.p(lat.u[n], lat.d[n])
+        }
+    }
+
+    /// [`Rod::provisional_stress`] for the dashpot in the standard linear solid's arm: the
+    /// kernel's arrival and solve for one node (`kernel::cross`, `arm_arrive`).
+    fn arm_provisional_stress(
+        &self,
+        x: &law::cross::Cross,
+        arm: &law::cross::Arm,
+        lat: &Pair,
+        i: usize,
+        dv: f64,
+    ) -> f64 {
+        let n = self.grid.nodes - 1;
+        if i == n {
+            return 0.0;
+        }
+        let acc = &self.acc[self.cur];
+        let u = lat.u[i + 1] - arm.sdx * lat.w[i + 1] - dv;
+        let diff = if i == 0 {
+            u - closure::base(u, 0.0)
+        } else {
+            u - (lat.d[i - 1] + arm.sdx * lat.w[i - 1] - dv)
+        };
+        let y = (lat.f[i] - arm.h * lat.w[i]) + arm.half_zt * diff;
+        let q = law::cross::Cross::share(acc.w[i]);
+        let (r, _) = x.root::<{ law::cross::STEPS }, false>(y, (x.k, x.inv_lin), lat.w[i], q);
+        arm.stress(x, u, u - diff, r)
+    }
+
+    /// `p` of the head node one grid step after `lat` (the acceleration lattice when `of_acc`,
+    /// else the velocity lattice with the shift `dv`) for the dashpot in the standard linear
+    /// solid's arm: the kernel's formulas for the head (`kernel::cross`, `arm_arrive`).
+    fn arm_next_head(
+        &self,
+        x: &law::cross::Cross,
+        arm: &law::cross::Arm,
+        of_acc: bool,
+        lat: &Pair,
+        dv: f64,
+    ) -> f64 {
+        use law::cross::{Cross, STEPS};
+        let n = self.grid.nodes - 1;
+        let j = n - 1;
+        let acc = &self.acc[self.cur];
+        let head_lin = (arm.h, arm.head_inv_lin);
+        // The velocity pair's new head rate (it needs no shift), for sigma' there.
+        let vel = self.vel.borrow();
+        let v = &vel.lats[vel.cur];
+        let mu = v.f[n] - arm.h * v.w[n];
+        let (r, p) = x.root::<STEPS, false>(mu, head_lin, v.w[n], Cross::share(acc.w[n]));
+        if !of_acc {
+            let d = (lat.d[j] + arm.sdx * lat.w[j]) - dv;
+            let u = d + arm.sdx * r;
+            return 0.5 * (u + d);
+        }
+        let rate = |i: usize| arm.rate(x, lat.u[i], lat.d[i], lat.f[i], Cross::share(lat.w[i]));
+        let d = lat.d[j] + arm.sdx * rate(j);
+        let mu_a = lat.f[n] - arm.h * rate(n);
+        let ra = mu_a / (x.slope(Cross::share(p)) + arm.h);
+        let u = d + arm.sdx * ra;
+        0.5 * (u + d)
+    }
+
     /// The head acceleration and its rate at the communication time (every step: hosts read it,
     /// and its peak is tracked between grid times too); the other outputs wait until asked for.
     fn update_outputs(&mut self) {
-        let n = self.grid.nodes - 1;
         let (_, theta) = self.position(self.st.time);
         let (kink, kink_rate) = self.kink_correction(theta);
         let lat = &self.acc[self.cur];
-        let grid = self.grid.head.p(lat.u[n], lat.d[n]);
+        let grid = self.head_p(lat);
         let prov = self.next_head(lat, 0.0).0;
         let value = if theta == 0.0 {
             grid
@@ -1465,11 +1562,10 @@ impl Rod {
     /// committed grid time and a provisional next one (the head acceleration from
     /// `update_outputs`, with its kink correction).
     fn compute_outputs(&self) -> (Outputs, Outputs) {
-        let n = self.grid.nodes - 1;
         let theta = self.theta;
         let vel = self.velocity();
         let (lat, vs) = (&vel.lats[vel.cur], &vel.st);
-        let head_w = self.grid.head.p(lat.u[n], lat.d[n]);
+        let head_w = self.head_p(lat);
         // Values at the committed grid time.
         let mut grid = Outputs {
             head_acceleration: self.head.0,

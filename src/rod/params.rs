@@ -310,11 +310,11 @@ impl RodParams {
                 ),
             ));
         }
-        if self.material != Material::Maxwell {
+        if self.material == Material::Elastic {
             return Err(ParamError::new(
                 "rateDependentViscosity",
-                "rateDependentViscosity is implemented for the Maxwell material only so far: \
-                 choose material Maxwell, or turn rateDependentViscosity off"
+                "rateDependentViscosity needs a dashpot: choose material Maxwell or \
+                 StandardLinearSolid, or turn rateDependentViscosity off"
                     .to_string(),
             ));
         }
@@ -331,7 +331,7 @@ impl RodParams {
 
     /// Whether the rate-dependent (Cross) dashpot is in use.
     pub fn cross_law(&self) -> bool {
-        self.rate_dependent_viscosity && self.material == Material::Maxwell
+        self.rate_dependent_viscosity && self.material != Material::Elastic
     }
 
     fn check_equilibrium_modulus(&self) -> Result<(), ParamError> {

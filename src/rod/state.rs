@@ -331,7 +331,8 @@ impl Rod {
             .validate()
             .map_err(|e| StateError(format!("rod state has invalid parameters: {e}")))?;
         let (memory, viscous) = self.grid.fields();
-        let arrays = 4 + 2 * usize::from(memory) + usize::from(viscous);
+        let arm = self.grid.arm();
+        let arrays = 4 + 2 * usize::from(memory) + usize::from(viscous) + usize::from(arm);
         let lattice = 8 * arrays * self.grid.nodes;
         let kinks = r
             .bytes
@@ -353,7 +354,7 @@ impl Rod {
             )));
         }
         let (mut acc, mut lat) = (
-            Pair::at_rest(self.grid.nodes, memory, false),
+            Pair::at_rest(self.grid.nodes, memory, arm),
             Pair::at_rest(self.grid.nodes, memory, viscous),
         );
         for arr in acc.fields_mut().into_iter().chain(lat.fields_mut()) {

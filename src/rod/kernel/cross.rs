@@ -5,13 +5,16 @@ use super::{
     for_chunks, two, Acc, AccelerationHooks, Kernel, Order, Pair, Tracking, VelocityHooks, LANES,
 };
 use crate::rod::closure;
-use crate::rod::law::cross::{self, Cross};
+use crate::rod::law::cross::{self, Arm, Cross};
 
 /// The stress and strain extremes of the rate-dependent Maxwell rod's velocity lattice `lat`
 /// into `tracking`, `k` internal steps after the first (see [`super::law::cross`]).
 pub(crate) fn cross_track(x: &Cross, lat: &Pair, tracking: &mut Tracking, k: u64) {
     let (mut lo, mut node, mut hi) = (f64::INFINITY, 0, f64::NEG_INFINITY);
     let (mut elo, mut enode) = (f64::INFINITY, 0);
+    if let Some(arm) = &x.arm {
+        return arm_track(x, arm, lat, tracking, k);
+    }
     for i in 0..lat.u.len() {
         let s = x.stress(lat.u[i], lat.d[i], lat.w[i]);
         if s < lo {
@@ -34,6 +37,42 @@ pub(crate) fn cross_track(x: &Cross, lat: &Pair, tracking: &mut Tracking, k: u64
         tracking.max_abs = abs;
     }
     let hip = x.stress(lat.u[0], lat.d[0], lat.w[0]);
+    if hip < tracking.hip {
+        tracking.hip = hip;
+    }
+    if elo < tracking.strain {
+        tracking.strain = elo;
+        tracking.strain_hint = enode;
+        tracking.strain_found = Some((enode, k));
+    }
+}
+
+/// [`cross_track`] for the dashpot in the standard linear solid's arm.
+fn arm_track(x: &Cross, arm: &Arm, lat: &Pair, tracking: &mut Tracking, k: u64) {
+    let (mut lo, mut node, mut hi) = (f64::INFINITY, 0, f64::NEG_INFINITY);
+    let (mut elo, mut enode) = (f64::INFINITY, 0);
+    for i in 0..lat.u.len() {
+        let s = arm.stress(x, lat.u[i], lat.d[i], lat.w[i]);
+        if s < lo {
+            (lo, node) = (s, i);
+        }
+        if s > hi {
+            hi = s;
+        }
+        let eps = arm.strain(x, lat.u[i], lat.d[i], lat.w[i], lat.f[i]);
+        if eps < elo {
+            (elo, enode) = (eps, i);
+        }
+    }
+    if lo < tracking.peak {
+        tracking.peak = lo;
+        tracking.found = Some((node, k));
+    }
+    let abs = hi.max(-lo);
+    if abs > tracking.max_abs {
+        tracking.max_abs = abs;
+    }
+    let hip = arm.stress(x, lat.u[0], lat.d[0], lat.w[0]);
     if hip < tracking.hip {
         tracking.hip = hip;
     }
@@ -95,10 +134,11 @@ fn cross_steps_impl(
     tracking: &mut Tracking,
     peak_p: &mut f64,
 ) {
-    if x.n == 0.5 {
-        cross_loop::<true>(x, acc, vel, ah, vh, tracking, peak_p);
-    } else {
-        cross_loop::<false>(x, acc, vel, ah, vh, tracking, peak_p);
+    match (&x.arm, x.n == 0.5) {
+        (Some(arm), true) => arm_loop::<true>(x, arm, acc, vel, (ah, vh), tracking, peak_p),
+        (Some(arm), false) => arm_loop::<false>(x, arm, acc, vel, (ah, vh), tracking, peak_p),
+        (None, true) => cross_loop::<true>(x, acc, vel, ah, vh, tracking, peak_p),
+        (None, false) => cross_loop::<false>(x, acc, vel, ah, vh, tracking, peak_p),
     }
 }
 
@@ -230,6 +270,137 @@ fn cross_arrive<const SQRT: bool>(x: &Cross, vo: &Pair, an: &mut Pair, vn: &mut 
         for_chunks(len, |o| (0..LANES).for_each(|l| acc.fold(l, aw[o + l])));
     }
     acc.reduce().1
+}
+
+/// [`cross_steps`] for the dashpot in the standard linear solid's arm (see "The standard linear
+/// solid" in [`crate::rod::law::cross`]): the velocity pair's `w` is the rate, its `f` the
+/// memory `m`; the acceleration pair's `w` is the `p` of the velocity pair's rate, its `f` the
+/// memory's rate `M`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn arm_loop<const SQRT: bool>(
+    x: &Cross,
+    arm: &Arm,
+    (acc, acc_order): (&mut [Pair; 3], Order),
+    (vel, vel_order): (&mut [Pair; 3], Order),
+    (ah, vh): (&mut impl AccelerationHooks, &mut impl VelocityHooks),
+    tracking: &mut Tracking,
+    peak_p: &mut f64,
+) {
+    let n = acc[0].u.len() - 1;
+    let (mut af, mut at) = (acc_order.start, acc_order.a);
+    let (mut vf, mut vt) = (vel_order.start, vel_order.a);
+    for k in 0..acc_order.steps {
+        let (ao, an) = two(acc, af, at);
+        let (vo, vn) = two(vel, vf, vt);
+        let (dv, shift) = vh.dv(k);
+        let base = ah.base_a(k);
+        let before = -0.5 * (vo.u[n] + vo.d[n]);
+        arm_track(x, arm, vo, tracking, k);
+        arm_send(x, arm, ao, an, vo, vn, shift);
+        vn.d[0] = closure::base(vn.u[0], 0.0);
+        an.d[0] = closure::base(an.u[0], base);
+        let pmax = arm_arrive::<SQRT>(x, arm, vo, an, vn);
+        if pmax > *peak_p {
+            *peak_p = pmax;
+        }
+        ah.head(k, 0.5 * (an.u[n] + an.d[n]));
+        vh.velocity(dv, before, -0.5 * (vn.u[n] + vn.d[n]));
+        (af, at) = acc_order.after(af, at);
+        (vf, vt) = vel_order.after(vf, vt);
+    }
+}
+
+/// What node `i` of the arm's lattices sends: `(U, D, mu)` of the velocity pair and
+/// `(U_a, D_a, mu_a, q)` of the acceleration pair (`mu = m - h r`, the memory's particle path
+/// before the new rate).
+#[inline(always)]
+fn arm_sent(x: &Cross, arm: &Arm, o: (&Pair, &Pair), i: usize, shift: f64) -> [f64; 7] {
+    let (ao, vo) = o;
+    let r = vo.w[i];
+    let t = arm.sdx * r;
+    let q = Cross::share(ao.w[i]);
+    let ra = arm.rate(x, ao.u[i], ao.d[i], ao.f[i], q);
+    let ta = arm.sdx * ra;
+    [
+        (vo.u[i] - t) - shift,
+        (vo.d[i] + t) - shift,
+        vo.f[i] - arm.h * r,
+        ao.u[i] - ta,
+        ao.d[i] + ta,
+        ao.f[i] - arm.h * ra,
+        q,
+    ]
+}
+
+/// Pass 1 of [`arm_loop`]: every node sends; its particle path leaves `mu` in the new `f` of
+/// both pairs and `q` in the acceleration pair's new `w`, for pass 2.
+#[inline(always)]
+fn arm_send(x: &Cross, arm: &Arm, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut Pair, shift: f64) {
+    let len = ao.u.len();
+    assert!(len >= 2 && ao.d.len() == len && ao.w.len() == len && ao.f.len() == len);
+    assert!(an.u.len() == len && an.d.len() == len && an.w.len() == len && an.f.len() == len);
+    assert!(vo.u.len() == len && vo.d.len() == len && vo.w.len() == len && vo.f.len() == len);
+    assert!(vn.u.len() == len && vn.d.len() == len && vn.w.len() == len && vn.f.len() == len);
+    let n = len - 1;
+    for i in 1..n {
+        let [vu, vd, vm, au, ad, am, q] = arm_sent(x, arm, (ao, vo), i, shift);
+        (vn.u[i - 1], vn.d[i + 1], vn.f[i]) = (vu, vd, vm);
+        (an.u[i - 1], an.d[i + 1], an.f[i], an.w[i]) = (au, ad, am, q);
+    }
+    let [_, vd, vm, _, ad, am, q] = arm_sent(x, arm, (ao, vo), 0, shift);
+    (vn.d[1], vn.f[0], an.d[1], an.f[0], an.w[0]) = (vd, vm, ad, am, q);
+    let [vu, _, vm, au, _, am, q] = arm_sent(x, arm, (ao, vo), n, shift);
+    (vn.u[n - 1], vn.f[n], an.u[n - 1], an.f[n], an.w[n]) = (vu, vm, au, am, q);
+}
+
+/// Pass 2 of [`arm_loop`]: every node's new rate, memory and `p`, then the acceleration
+/// pair's rate and memory from the new `sigma'`; the free head (`s' = 0`) closes `u'` from its
+/// rate. Returns the largest `p`.
+#[inline(always)]
+fn arm_arrive<const SQRT: bool>(
+    x: &Cross,
+    arm: &Arm,
+    vo: &Pair,
+    an: &mut Pair,
+    vn: &mut Pair,
+) -> f64 {
+    let len = vn.u.len();
+    assert!(vo.w.len() == len);
+    assert!(an.u.len() == len && an.d.len() == len && an.w.len() == len && an.f.len() == len);
+    assert!(vn.d.len() == len && vn.w.len() == len && vn.f.len() == len);
+    let n = len - 1;
+    let mut peak: f64 = 0.0;
+    // The head's stress vanishes: sigma(r') + h r' = mu (K = h), then u' = d' + (1 - theta) dx r'.
+    let (k_head, k_body) = ((arm.h, arm.head_inv_lin), (x.k, x.inv_lin));
+    for i in 0..len {
+        let head = i == n;
+        let (y, lin) = if head {
+            (vn.f[i], k_head)
+        } else {
+            (vn.f[i] + arm.half_zt * (vn.u[i] - vn.d[i]), k_body)
+        };
+        let q0 = an.w[i];
+        let (r, p) = x.root::<{ cross::STEPS }, SQRT>(y, lin, vo.w[i], q0);
+        let mu = vn.f[i];
+        vn.w[i] = r;
+        vn.f[i] = mu - arm.h * r;
+        an.w[i] = p;
+        peak = peak.max(p);
+        let slope = x.slope(Cross::share(p)) + lin.0;
+        let mu_a = an.f[i];
+        let ra = if head {
+            mu_a / slope
+        } else {
+            (mu_a + arm.half_zt * (an.u[i] - an.d[i])) / slope
+        };
+        an.f[i] = mu_a - arm.h * ra;
+        if head {
+            vn.u[i] = vn.d[i] + arm.sdx * r;
+            an.u[i] = an.d[i] + arm.sdx * ra;
+        }
+    }
+    peak
 }
 
 /// The AVX2 entry point: the portable code compiled with AVX2 enabled.

@@ -1,5 +1,6 @@
-//! A strain-rate dependent dashpot (the Cross law) in the Maxwell rod: the paper's first
-//! recommendation, "a viscous element in which the viscosity is a function of the strain rate".
+//! A strain-rate dependent dashpot (the Cross law) in the Maxwell rod and in the Maxwell arm of
+//! the standard linear solid: the paper's first recommendation, "a viscous element in which the
+//! viscosity is a function of the strain rate".
 //!
 //! # Law
 //!
@@ -120,9 +121,62 @@
 //!
 //! # Relaxation
 //!
-//! The effective relaxation time at a node is `sigma'(r) / E`, smallest at the largest rate: the
-//! rod records the largest `p = (|r| / r_h)^n` reached, and the resolution check uses
-//! `eta0 (1 - n (1 - q)) q / E` there.
+//! The effective relaxation time at a node is `sigma'(r) / E` (in the standard linear solid's
+//! arm `sigma'(r) / (E - E_inf)`), smallest at the largest rate: the rod records the largest
+//! `p = (|r| / r_h)^n` reached, and the resolution check uses `eta0 (1 - n (1 - q)) q / E`
+//! (or `/ (E - E_inf)`) there.
+//!
+//! # The standard linear solid
+//!
+//! With the dashpot in the Maxwell arm (a spring `E_1 = E - E_inf` in series with the dashpot)
+//! and a spring `E_inf` in parallel, `theta = E_inf / E`: the arm's stress is `q = sigma(r)`,
+//! `s = E_inf eps + q` and `q_t = E_1 (eps_t - r)`, so `s_t = E eps_t - E_1 r`, that is
+//! `v_x = s_t / E + (1 - theta) r`. The memory `m = q - (1 - theta) s` has no derivative of `s`:
+//! `m_t = E_1 eps_t - E_1 r - (1 - theta) (E eps_t - E_1 r) = -theta E_1 r` along the particle
+//! path (`theta = 0` is the Maxwell rod, `m = 0`). The trapezoidal rule along the two
+//! characteristics and the particle path to `(i, n + 1)`, with `k_s = (1 - theta) Z dx / 2` and
+//! `h = theta E_1 dt / 2`:
+//!
+//! ```text
+//!   p' + s'/Z + ((1 - theta) dx/2) r' = p[i+1] + s[i+1]/Z - ((1 - theta) dx/2) r[i+1]
+//!   p' - s'/Z - ((1 - theta) dx/2) r' = p[i-1] - s[i-1]/Z + ((1 - theta) dx/2) r[i-1]
+//!   m' = m[i] - h (r[i] + r')
+//! ```
+//!
+//! So a node carries `u = p + s/Z + ((1 - theta) dx/2) r`, `d = p - s/Z - ((1 - theta) dx/2) r`,
+//! its rate `r` and its memory `m`, sends `u - (1 - theta) dx r` left and `d + (1 - theta) dx r`
+//! right, and keeps `mu = m - h r` on its particle path. With `x = u' - d'`,
+//! `s' = (Z/2) x - k_s r'`, and `q' = m' + (1 - theta) s'` closes as
+//!
+//! ```text
+//!   sigma(r') + K r' = Y,   K = h + (1 - theta) k_s,   Y = mu + (1 - theta) (Z / 2) x
+//! ```
+//!
+//! the Maxwell rod's equation with another `K` and `Y` ([`Cross::root`]: the same Newton step,
+//! the same bounds); then `m' = mu - h r'`. The free head has `s' = 0`: `x = (1 - theta) dx r'`
+//! and `q' = m'`, so `sigma(r') + h r' = mu` (`K = h`; the same solve) and
+//! `u' = d' + (1 - theta) dx r'`; the head's `p` is `(u' + d') / 2`. Under a held load the
+//! static state `r = 0`, `m = -(1 - theta) s` is an exact fixed point (`Y = 0`), as for the
+//! linear solid; the total strain is `(s - q) / E_inf = s / E - m / E_inf`.
+//!
+//! The acceleration pair `(a, S)` with the arm's `R = r_t = Q / sigma'(r)`, `Q = q_t`, and the
+//! memory's rate `M = m_t = -theta E_1 R` is the same system, linear in `(a, S, M)` with the
+//! node's `sigma'` from the velocity pair at the same grid time: a node carries `u_a, d_a` as
+//! above (with `R`), `M` and the `p` of its rate; its `R` follows from its own variables,
+//! `(sigma' + K_0) R = M + (1 - theta) (Z/2) (u_a - d_a)`, `K_0 = (1 - theta) k_s = K - h`, it
+//! sends `u_a - (1 - theta) dx R`, `d_a + (1 - theta) dx R`, keeps `mu_a = M - h R`, and the
+//! new node takes `R' = (mu_a + (1 - theta) (Z/2) x_a) / (sigma'(r') + K)` (at the head
+//! `mu_a / (sigma'(r') + h)`) and `M' = mu_a - h R'`: explicit, given the velocity pair's new
+//! rate, and every relation a trapezoidal rule with the exact coefficients at both ends, so the
+//! head acceleration is second order as for the Maxwell rod. The corner correction uses the
+//! linear solid's front at the rate-zero viscosity (exact on the first passage into the rod at
+//! rest).
+//!
+//! Value bound: the nonlinear arm moves `(1 - theta) dx r = lambda (x + 2 m / ((1 - theta) Z))`
+//! with `0 <= lambda <= 1` between the transport variables, which bounds a step's growth only by
+//! a factor 2; no useful bound is derived. So the rod checks every step of this law (the
+//! checked path of `Rod::advance`: the final lattices are scanned for non-finite values once per
+//! communication step, and a non-finite result rolls the step back).
 
 use super::num;
 
@@ -147,7 +201,8 @@ pub(crate) struct Cross {
     pub inv_rate: f64,
     /// `n`.
     pub n: f64,
-    /// `K = Z dx / 2` in Pa s.
+    /// The interior solve's `K` in Pa s: `Z dx / 2` (Maxwell), `h + (1 - theta)^2 Z dx / 2`
+    /// (standard linear solid).
     pub k: f64,
     /// `1 / (eta0 + K)`.
     pub inv_lin: f64,
@@ -159,6 +214,30 @@ pub(crate) struct Cross {
     pub dt: f64,
     pub half_dt: f64,
     pub inv_e: f64,
+    /// The standard linear solid's arm, when the dashpot is in one ([`Arm`]).
+    pub arm: Option<Arm>,
+    /// `1 / (E - E_inf)` (`1 / E` for the Maxwell rod): the relaxation time per viscosity.
+    pub inv_arm: f64,
+}
+
+/// The constants of the rate-dependent dashpot in the Maxwell arm of the standard linear solid
+/// (see "The standard linear solid" in the module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Arm {
+    /// `(1 - theta) dx`: a node sends `u - (1 - theta) dx r`, `d + (1 - theta) dx r`.
+    pub sdx: f64,
+    /// `(1 - theta) Z / 2`: `Y = mu + (1 - theta) (Z / 2) (u' - d')`.
+    pub half_zt: f64,
+    /// `k_s = (1 - theta) Z dx / 2`: `s = (Z / 2) (u - d) - k_s r`.
+    pub ks: f64,
+    /// `h = theta (E - E_inf) dt / 2`: the memory's particle path `m' = m - h (r + r')`.
+    pub h: f64,
+    /// `K_0 = (1 - theta) k_s = K - h`: a node's rate from its own variables.
+    pub k0: f64,
+    /// `1 / (eta0 + h)`: the free head's lower bound (its `K` is `h`).
+    pub head_inv_lin: f64,
+    /// `1 / E_inf`.
+    pub inv_e_inf: f64,
 }
 
 impl Cross {
@@ -184,6 +263,49 @@ impl Cross {
             dt,
             half_dt: 0.5 * dt,
             inv_e: 1.0 / youngs_modulus,
+            arm: None,
+            inv_arm: 1.0 / youngs_modulus,
+        }
+    }
+
+    /// The law in the Maxwell arm of a standard linear solid with the equilibrium modulus
+    /// `E_inf` (see the module docs).
+    pub fn sls(
+        impedance: f64,
+        youngs_modulus: f64,
+        equilibrium_modulus: f64,
+        viscosity: f64,
+        (half_rate, exponent): (f64, f64),
+        dx: f64,
+    ) -> Cross {
+        let base = Cross::new(
+            impedance,
+            youngs_modulus,
+            viscosity,
+            half_rate,
+            exponent,
+            dx,
+        );
+        let theta = equilibrium_modulus / youngs_modulus;
+        let one_minus = 1.0 - theta;
+        let ks = one_minus * base.k;
+        let h = 0.5 * theta * (youngs_modulus - equilibrium_modulus) * base.dt;
+        let k0 = one_minus * ks;
+        let k = h + k0;
+        Cross {
+            k,
+            inv_lin: 1.0 / (viscosity + k),
+            arm: Some(Arm {
+                sdx: one_minus * dx,
+                half_zt: one_minus * base.half_z,
+                ks,
+                h,
+                k0,
+                head_inv_lin: 1.0 / (viscosity + h),
+                inv_e_inf: 1.0 / equilibrium_modulus,
+            }),
+            inv_arm: 1.0 / (youngs_modulus - equilibrium_modulus),
+            ..base
         }
     }
 
@@ -257,16 +379,28 @@ impl Cross {
         r0: f64,
         q0: f64,
     ) -> (f64, f64) {
-        let y = self.half_z * x;
+        self.root::<STEPS, SQRT>(self.half_z * x, (self.k, self.inv_lin), r0, q0)
+    }
+
+    /// The rate `r'` with `sigma(r') + K r' = y` and its `p`, by `STEPS` Newton steps from the
+    /// old rate `r0` with its `q0`; `lin = (K, 1 / (eta0 + K))`.
+    #[inline(always)]
+    pub fn root<const STEPS: usize, const SQRT: bool>(
+        &self,
+        y: f64,
+        (k, inv_lin): (f64, f64),
+        r0: f64,
+        q0: f64,
+    ) -> (f64, f64) {
         let a = y.abs();
-        let lower = a * self.inv_lin;
+        let lower = a * inv_lin;
         // The start in magnitudes: the old rate if it has the sign of y, else 0 (q = 1).
         let same = r0 * y > 0.0;
         let (mut h, mut q) = if same { (r0.abs(), q0) } else { (0.0, 1.0) };
         let mut p = 0.0;
         for step in 0..STEPS {
-            let g = self.stress_of(h, q) + self.k * h - a;
-            let next = h - g / (self.slope(q) + self.k);
+            let g = self.stress_of(h, q) + k * h - a;
+            let next = h - g / (self.slope(q) + k);
             h = if next > lower { next } else { lower };
             p = if SQRT {
                 (h * self.inv_rate).sqrt()
@@ -278,6 +412,34 @@ impl Cross {
             }
         }
         (h.copysign(y), p)
+    }
+}
+
+impl Arm {
+    /// The stress of a node of the velocity pair from its `(u, d)` and rate `r`.
+    #[inline(always)]
+    pub fn stress(&self, x: &Cross, u: f64, d: f64, r: f64) -> f64 {
+        x.half_z * (u - d) - self.ks * r
+    }
+
+    /// The total strain `(theta s - m) / E_inf = s / E - m / E_inf` of a node of the velocity
+    /// pair with the memory `m`.
+    #[inline(always)]
+    pub fn strain(&self, x: &Cross, u: f64, d: f64, r: f64, m: f64) -> f64 {
+        self.stress(x, u, d, r) * x.inv_e - m * self.inv_e_inf
+    }
+
+    /// A node's rate `R` of the acceleration pair from its `(u_a, d_a)`, memory `M` and the
+    /// `q` of its rate: `(sigma' + K_0) R = M + (1 - theta) (Z / 2) (u_a - d_a)`.
+    #[inline(always)]
+    pub fn rate(&self, x: &Cross, u: f64, d: f64, m: f64, q: f64) -> f64 {
+        (m + self.half_zt * (u - d)) / (x.slope(q) + self.k0)
+    }
+
+    /// The stress rate `S = (Z / 2) (u_a - d_a) - k_s R` of a node of the acceleration pair.
+    #[inline(always)]
+    pub fn stress_rate(&self, x: &Cross, u: f64, d: f64, m: f64, q: f64) -> f64 {
+        x.half_z * (u - d) - self.ks * self.rate(x, u, d, m, q)
     }
 }
 

@@ -132,6 +132,34 @@ impl Coeffs {
                 c
             }
             Material::Maxwell => maxwell::coeffs(z, 1.0 / p.viscosity, p.youngs_modulus, dx),
+            Material::StandardLinearSolid if p.cross_law() => {
+                let mut c = sls::coeffs(&sls::Constants {
+                    impedance: z,
+                    youngs_modulus: p.youngs_modulus,
+                    equilibrium_modulus: p.equilibrium_modulus,
+                    viscosity: p.viscosity,
+                    dx,
+                    dt: dx / p.wave_speed(),
+                });
+                // As for the Maxwell rod: u = p + s/Z + (1 - theta) (dx/2) r, read through
+                // `cross`; the linear memory's coefficients do not apply. No bound of the
+                // nonlinear arm's growth is derived: every step is checked (see `cross`).
+                c.beta = 0.5 * z;
+                c.r = 1.0 / z;
+                c.e = 0.0;
+                c.mem = None;
+                c.growth = f64::INFINITY;
+                c.inject = 2.0;
+                c.cross = Some(cross::Cross::sls(
+                    z,
+                    p.youngs_modulus,
+                    p.equilibrium_modulus,
+                    p.viscosity,
+                    (p.half_viscosity_strain_rate, p.viscosity_rate_exponent),
+                    dx,
+                ));
+                c
+            }
             Material::StandardLinearSolid => sls::coeffs(&sls::Constants {
                 impedance: z,
                 youngs_modulus: p.youngs_modulus,
