@@ -287,3 +287,45 @@ def test_edited_and_rechecksummed_states_are_refused(version, edit):
     # with the values it had.
     assert spine.get("headAcceleration") == head
     f.freeInstance()
+
+
+def test_the_rate_dependent_arm_through_fmpy_saves_and_restores_its_state(version):
+    """The standard linear solid with the rate-dependent dashpot in its arm: it runs through
+    fmpy, differs from the linear arm, and an FMU state (kept and serialized) continues bit for
+    bit."""
+    params = {"material": MATERIALS["sls"], "cells": 60, "rateDependentViscosity": True,
+              "halfViscosityStrainRate": 1.0, "viscosityRateExponent": 0.8}
+    h = 5e-4
+
+    def drive(spine, k0, count):
+        out = []
+        for k in range(k0, k0 + count):
+            spine.step(ramp(k * h), 0.0, h)
+            out.append((spine.get("headAcceleration"), spine.get("hipStress"),
+                        spine.get("peakStrain")))
+        return out
+
+    spine = Spine(version, params)
+    drive(spine, 0, 30)
+    state = spine.fmu.getFMUState()
+    blob = spine.fmu.serializeFMUState(state)
+    first = drive(spine, 30, 200)
+    spine.fmu.setFMUState(state)
+    spine.t = 30 * h
+    assert drive(spine, 30, 200) == first
+    if spine.v2:
+        restored = spine.fmu.deSerializeFMUstate(blob)
+    else:
+        restored = spine.fmu.deserializeFMUState(blob)
+    spine.fmu.setFMUState(restored)
+    spine.t = 30 * h
+    assert drive(spine, 30, 200) == first
+    spine.close()
+    linear = Spine(version, {k: v for k, v in params.items() if k != "rateDependentViscosity"})
+    lin = drive(linear, 0, 230)[30:]
+    linear.close()
+    # The law shows: the head acceleration differs from the linear arm's by more than 1 % of
+    # the plateau somewhere.
+    worst = max(abs(a[0] - b[0]) for a, b in zip(first, lin))
+    assert worst > 0.01 * PLATEAU, worst
+    assert min(s for _, s, _ in first) < 0.0 and first[-1][2] > 0.0
