@@ -148,6 +148,18 @@ def headline(results):
                             f"run {_fmt_s(largest)}{bt}); ours N = {o['cells']}: "
                             f"{_fmt_s(o['cpu_seconds'])}: > {r:.0f} x{via}",
                             _met(r >= 100) + " (lower bound)"))
+    for cells in (100, 1000):
+        base = core_ns_per_cell(results, cells)
+        for law, target in (("Cross0.5", 3), ("Cross0.8", 10), ("SLSCross0.5", 3),
+                            ("SLSCross0.8", 10)):
+            ns = core_ns_per_cell(results, cells, law)
+            if base is None or ns is None:
+                continue
+            r = ns / base
+            what = "the Maxwell rod" if law.startswith("Cross") else "the standard linear solid"
+            out.append((f"rate-dependent dashpot in {what}, exponent {law[-3:]}: per cell update "
+                        f"<= {target} x the linear Maxwell rod, N = {cells}",
+                        f"{ns:.2f} ns vs {base:.2f} ns: {r:.1f} x (same run)", _met(r <= target)))
     return out
 
 

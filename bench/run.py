@@ -53,7 +53,8 @@ def parse_rod(text):
     (the first table; the later ones are the head mass's and the reference loops')."""
     rows = []
     for line in text.split("\n# A 5 kg head")[0].splitlines():
-        m = re.match(r"\s*(\d+)\s+(Elastic|Maxwell|SLS)\s+([\d.]+)\s+([\d.]+|n/a)\s*$", line)
+        m = re.match(r"\s*(\d+)\s+(Elastic|Maxwell|SLS|(?:SLS)?Cross[\d.]+)\s+([\d.]+)\s+"
+                     r"([\d.]+|n/a)\s*$", line)
         if m:
             rows.append(dict(cells=int(m[1]), material=m[2], portable=float(m[3]),
                              avx2=None if m[4] == "n/a" else float(m[4])))

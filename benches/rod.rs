@@ -1,7 +1,9 @@
 //! Core throughput: nanoseconds per cell update (one node advanced by one internal step, with
 //! both characteristic pairs, the compression, the peaks and the strain), for N = 10 ... 10000,
-//! every material and the Maxwell rod with the rate-dependent dashpot (`Cross0.5`, `Cross0.8`),
-//! portable and AVX2 kernels; then the cost of a head mass; then, at N = 100 and 1000, a plain C
+//! every material, and the Maxwell rod and the standard linear solid with the rate-dependent
+//! dashpot (`Cross0.5`, `Cross0.8`, `SLSCross0.5`, `SLSCross0.8`), portable and AVX2 kernels;
+//! then those against the linear Maxwell rod of the same run, at N = 100 and 1000, with the
+//! issue's cost targets; then the cost of a head mass; then, at N = 100 and 1000, a plain C
 //! loop of each scheme (`benches/reference/loops.c`, compiled here with `gcc -O3 -mavx2
 //! -ffp-contract=off`) as the reference, with the ratios. Prints tables; asserts nothing about
 //! speed.
@@ -64,7 +66,7 @@ fn main() {
         Kernel::detect()
     );
     println!(
-        "{:>7} {:>9} {:>10} {:>10}",
+        "{:>7} {:>11} {:>10} {:>10}",
         "N", "material", "portable", "avx2"
     );
     // The materials, then the Maxwell rod with the rate-dependent dashpot (rateDependentViscosity,
@@ -76,8 +78,11 @@ fn main() {
         .chain([
             (Material::Maxwell, Some(0.5)),
             (Material::Maxwell, Some(0.8)),
+            (Material::StandardLinearSolid, Some(0.5)),
+            (Material::StandardLinearSolid, Some(0.8)),
         ])
         .collect();
+    let mut rows = Vec::new();
     for cells in [10u32, 100, 1000, 10000] {
         for &(material, exponent) in &laws {
             let params = RodParams {
@@ -89,6 +94,7 @@ fn main() {
             };
             let steps = (budget / f64::from(cells + 1)).max(100.0) as u64;
             let name = match (material, exponent) {
+                (Material::StandardLinearSolid, Some(n)) => format!("SLSCross{n}"),
                 (_, Some(n)) => format!("Cross{n}"),
                 (Material::StandardLinearSolid, _) => "SLS".to_string(),
                 (m, _) => format!("{m:?}"),
@@ -105,11 +111,42 @@ fn main() {
                 }
             };
             let avx2 = column(Kernel::Avx2);
-            println!("{cells:>7} {name:>9} {portable:10.3} {avx2}");
+            println!("{cells:>7} {name:>11} {portable:10.3} {avx2}");
+            rows.push((cells, name, portable, avx2.trim().parse::<f64>().ok()));
         }
     }
+    rate_dependence(&rows);
     head_mass(budget, reps, only.as_deref());
     reference::compare(budget, reps);
+}
+
+/// The rate-dependent dashpot's cost per cell update over the linear Maxwell rod's, from the
+/// rows `(N, name, portable, avx2)` of the same run, each kernel against itself, with the
+/// issue's targets (at most 3 times for the exponent 0.5, 10 times for the others).
+fn rate_dependence(rows: &[(u32, String, f64, Option<f64>)]) {
+    println!("\n# The rate-dependent dashpot over the linear Maxwell rod, per cell update (same run)");
+    println!(
+        "{:>7} {:>11} {:>9} {:>9} {:>7} {:>9}",
+        "N", "material", "portable", "avx2", "target", "verdict"
+    );
+    for cells in [100u32, 1000] {
+        let Some(base) = rows.iter().find(|r| r.0 == cells && r.1 == "Maxwell") else {
+            continue;
+        };
+        for r in rows.iter().filter(|r| r.0 == cells && r.1.contains("Cross")) {
+            let target = if r.1.ends_with("0.5") { 3.0 } else { 10.0 };
+            let portable = r.2 / base.2;
+            let avx2 = r.3.zip(base.3).map(|(a, b)| a / b);
+            // The verdict on the kernel the rod runs (AVX2 where the CPU has it).
+            let ratio = avx2.unwrap_or(portable);
+            let verdict = if ratio <= target { "met" } else { "not met" };
+            let avx2 = avx2.map_or("n/a".to_string(), |a| format!("{a:.2}"));
+            println!(
+                "{cells:>7} {:>11} {portable:>9.2} {avx2:>9} {target:>7} {verdict:>9}",
+                r.1
+            );
+        }
+    }
 }
 
 /// The cost of a head mass (its closure runs once per internal step): each material with and
