@@ -206,10 +206,14 @@ class Spine:
         else:
             self._slave.reset()
         s = self._slave
-        reals = {k: float(v) for k, v in params.items() if k not in ("material", "cells")}
-        for name, value in reals.items():
+        for name in params:
             if name not in self.vr:
                 raise KeyError(f"the FMU has no variable {name!r}")
+        flags = {k: bool(v) for k, v in params.items() if self.variables[k].type == "Boolean"}
+        reals = {k: float(v) for k, v in params.items()
+                 if k not in ("material", "cells") and k not in flags}
+        if flags:
+            s.setBoolean([self.vr[k] for k in flags], list(flags.values()))
         material = params.get("material")
         if isinstance(material, str):
             material = self.materials[material]

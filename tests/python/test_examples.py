@@ -276,3 +276,27 @@ def test_helper_fmi3_held_input_follows_fmi2_exact_input():
     assert deviation.max() <= plateau / 0.05 * h
     assert deviation.max() > 0.0
     assert np.abs(exact["headAcceleration"]).max() > 1.5 * plateau
+
+
+# -- rate.py ----------------------------------------------------------------------------------
+
+
+def test_rate_fits_the_linear_rod_to_the_cross_law_rod():
+    """examples/rate.py --quick: every case fitted (a small area error, the fit no worse than
+    the rate-zero constants), the trends reported as computed, the figures written."""
+    stdout, out = run_example("rate", "--quick")
+    summary = json.loads((out / "rate.json").read_text())
+    rows = summary["rows"]
+    assert len(rows) == 6
+    for r in rows:
+        assert 0.0 < r["area_error"] < 0.1, r
+        # The rate-dependent dashpot is softer than its rate-zero viscosity: so is the fit.
+        assert r["viscosity"] < summary["viscosity0"], r
+        assert len(r["peaks_nonlinear"]) == 2, r
+    # The printed verdicts are those of the numbers in the summary.
+    for level, falls in summary["viscosity_falls_with_onset"].items():
+        v = [r["viscosity"] for r in rows if r["level_g"] == float(level) and r["series"] == "onset"]
+        assert falls == all(b < a for a, b in zip(v, v[1:]))
+        assert ("falls with the onset rate" in stdout) or not falls
+    for name in ("rate_fits.png", "rate_peaks.png"):
+        png_ok(out / name)

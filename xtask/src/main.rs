@@ -23,7 +23,7 @@ const USAGE: &str = "usage: cargo xtask <fmu | test | demo | bench [ARGS]>
   demo   build the FMUs and run the paper's 4.5 g ramp through both (writes target/demo/)
   bench  build the FMUs and run bench/run.py ARGS (writes target/bench/)
   example NAME [ARGS]
-         build the FMUs and run an example: paper, fit, sweep, materials (examples/NAME.py) or
+         build the FMUs and run an example: paper, fit, sweep, materials, rate (examples/NAME.py) or
          ejection (examples/ejection/run.py); they write target/examples/";
 
 fn main() -> ExitCode {

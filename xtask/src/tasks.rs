@@ -184,6 +184,7 @@ const EXAMPLES: &[(&str, &str)] = &[
     ("sweep", "examples/sweep.py"),
     ("ejection", "examples/ejection/run.py"),
     ("materials", "examples/materials.py"),
+    ("rate", "examples/rate.py"),
 ];
 
 pub fn example(ctx: &Ctx, args: &[String]) -> Result<(), String> {
