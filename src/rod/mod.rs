@@ -1421,8 +1421,8 @@ impl Rod {
             } else {
                 arrive_u(i) - arrive_d(i)
             };
-            let q = law::cross::Cross::share(acc.w[i]);
-            let (r, _) = x.solve::<{ law::cross::STEPS }>(diff, lat.w[i], q);
+            let (_, inv) = x.send(acc.w[i]);
+            let (r, _) = x.arrive::<false>(diff, lat.w[i], acc.w[i], inv);
             return x.half_z * diff - x.k * r;
         }
         if i == 0 {
@@ -1450,7 +1450,7 @@ impl Rod {
             // w and a viscous-strain field; the acceleration lattice carries p in w.
             let j = n - 1;
             let arriving = if lat.f.is_empty() {
-                let lambda = x.lambda(law::cross::Cross::share(lat.w[j]));
+                let (lambda, _) = x.send(lat.w[j]);
                 lat.d[j] + lambda * (lat.u[j] - lat.d[j])
             } else {
                 (lat.d[j] + x.dx * lat.w[j]) - dv

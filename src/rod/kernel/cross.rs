@@ -1,82 +1,84 @@
 //! The rate-dependent Maxwell rod's internal steps (see [`crate::rod::law::cross`]): both pairs
 //! in lockstep, since the nonlinear dashpot couples them.
 
-use super::{
-    for_chunks, two, Acc, AccelerationHooks, Kernel, Order, Pair, Tracking, VelocityHooks, LANES,
-};
+use super::{two, Acc, AccelerationHooks, Kernel, Order, Pair, Tracking, VelocityHooks, LANES};
 use crate::rod::closure;
 use crate::rod::law::cross::{self, Arm, Cross};
 
-/// The stress and strain extremes of the rate-dependent Maxwell rod's velocity lattice `lat`
-/// into `tracking`, `k` internal steps after the first (see [`super::law::cross`]).
+/// The stress and strain extremes of the rate-dependent rod's velocity lattice `lat` into
+/// `tracking`, `k` internal steps after the first (see [`super::law::cross`]). Inlined, so that
+/// the steps' AVX2 variant has its own copy.
+#[inline(always)]
 pub(crate) fn cross_track(x: &Cross, lat: &Pair, tracking: &mut Tracking, k: u64) {
-    let (mut lo, mut node, mut hi) = (f64::INFINITY, 0, f64::NEG_INFINITY);
-    let (mut elo, mut enode) = (f64::INFINITY, 0);
-    if let Some(arm) = &x.arm {
-        return arm_track(x, arm, lat, tracking, k);
-    }
-    for i in 0..lat.u.len() {
-        let s = x.stress(lat.u[i], lat.d[i], lat.w[i]);
-        if s < lo {
-            (lo, node) = (s, i);
-        }
-        if s > hi {
-            hi = s;
-        }
-        let eps = x.strain(lat.u[i], lat.d[i], lat.w[i], lat.f[i]);
-        if eps < elo {
-            (elo, enode) = (eps, i);
-        }
-    }
-    if lo < tracking.peak {
-        tracking.peak = lo;
-        tracking.found = Some((node, k));
-    }
-    let abs = hi.max(-lo);
-    if abs > tracking.max_abs {
-        tracking.max_abs = abs;
-    }
-    let hip = x.stress(lat.u[0], lat.d[0], lat.w[0]);
-    if hip < tracking.hip {
-        tracking.hip = hip;
-    }
-    if elo < tracking.strain {
-        tracking.strain = elo;
-        tracking.strain_hint = enode;
-        tracking.strain_found = Some((enode, k));
+    match &x.arm {
+        Some(arm) => track(
+            lat,
+            |u, d, r, _| arm.stress(x, u, d, r),
+            |u, d, r, m| arm.strain(x, u, d, r, m),
+            tracking,
+            k,
+        ),
+        None => track(
+            lat,
+            |u, d, r, _| x.stress(u, d, r),
+            |u, d, r, f| x.strain(u, d, r, f),
+            tracking,
+            k,
+        ),
     }
 }
 
-/// [`cross_track`] for the dashpot in the standard linear solid's arm.
-fn arm_track(x: &Cross, arm: &Arm, lat: &Pair, tracking: &mut Tracking, k: u64) {
-    let (mut lo, mut node, mut hi) = (f64::INFINITY, 0, f64::NEG_INFINITY);
-    let (mut elo, mut enode) = (f64::INFINITY, 0);
-    for i in 0..lat.u.len() {
-        let s = arm.stress(x, lat.u[i], lat.d[i], lat.w[i]);
-        if s < lo {
-            (lo, node) = (s, i);
+/// [`cross_track`] for the node's stress and strain from its `(u, d, w, f)`: the extremes per
+/// lane first (plain loops the compiler vectorizes), the node of a new peak only when one
+/// occurs, as the first node with that value (the first of equal extremes, as a scan in order
+/// would give).
+#[inline(always)]
+fn track(
+    lat: &Pair,
+    stress: impl Fn(f64, f64, f64, f64) -> f64,
+    strain: impl Fn(f64, f64, f64, f64) -> f64,
+    tracking: &mut Tracking,
+    k: u64,
+) {
+    let len = lat.u.len();
+    let (u, d, w, f) = (&lat.u[..len], &lat.d[..len], &lat.w[..len], &lat.f[..len]);
+    let s = |i: usize| stress(u[i], d[i], w[i], f[i]);
+    let e = |i: usize| strain(u[i], d[i], w[i], f[i]);
+    let (mut sa, mut ea) = (Acc::EMPTY, Acc::EMPTY);
+    if len < LANES {
+        for i in 0..len {
+            sa.fold(i, s(i));
+            ea.fold(i, e(i));
         }
-        if s > hi {
-            hi = s;
-        }
-        let eps = arm.strain(x, lat.u[i], lat.d[i], lat.w[i], lat.f[i]);
-        if eps < elo {
-            (elo, enode) = (eps, i);
+    } else {
+        // Chunks of known length (no bounds checks in the lanes' loop, no call); the last one
+        // overlaps the one before, and a node twice does not change an extreme.
+        let full = len / LANES * LANES;
+        let last = (full < len).then_some(len - LANES);
+        for o in (0..full).step_by(LANES).chain(last) {
+            let (cu, cd) = (&u[o..o + LANES], &d[o..o + LANES]);
+            let (cw, cf) = (&w[o..o + LANES], &f[o..o + LANES]);
+            for l in 0..LANES {
+                sa.fold(l, stress(cu[l], cd[l], cw[l], cf[l]));
+                ea.fold(l, strain(cu[l], cd[l], cw[l], cf[l]));
+            }
         }
     }
+    let ((lo, hi), (elo, _)) = (sa.reduce(), ea.reduce());
     if lo < tracking.peak {
         tracking.peak = lo;
-        tracking.found = Some((node, k));
+        tracking.found = Some(((0..len).position(|i| s(i) == lo).unwrap_or(0), k));
     }
     let abs = hi.max(-lo);
     if abs > tracking.max_abs {
         tracking.max_abs = abs;
     }
-    let hip = arm.stress(x, lat.u[0], lat.d[0], lat.w[0]);
+    let hip = s(0);
     if hip < tracking.hip {
         tracking.hip = hip;
     }
     if elo < tracking.strain {
+        let enode = (0..len).position(|i| e(i) == elo).unwrap_or(0);
         tracking.strain = elo;
         tracking.strain_hint = enode;
         tracking.strain_found = Some((enode, k));
@@ -170,7 +172,7 @@ fn cross_loop<const SQRT: bool>(
         an.d[0] = closure::base(an.u[0], base);
         vn.u[n] = closure::free_head(vn.d[n]);
         an.u[n] = closure::free_head(an.d[n]);
-        let pmax = cross_arrive::<SQRT>(x, vo, an, vn);
+        let pmax = cross_arrive::<SQRT>(x, (ao, vo), an, vn);
         if pmax > *peak_p {
             *peak_p = pmax;
         }
@@ -183,7 +185,7 @@ fn cross_loop<const SQRT: bool>(
 
 /// Pass 1 of [`cross_steps`]: every node sends (the velocity pair `u - dx r`, `d + dx r`, the
 /// acceleration pair `u_a - lambda x_a`, `d_a + lambda x_a`), renews its viscous-strain field,
-/// and leaves its `q` in the acceleration pair's new `w` for pass 2.
+/// and leaves its `1 / D` ([`Cross::send`]) in the acceleration pair's new `w` for pass 2.
 #[inline(always)]
 fn cross_send(x: &Cross, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut Pair, shift: f64) {
     let len = ao.u.len();
@@ -209,21 +211,19 @@ fn cross_send(x: &Cross, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut Pair, shi
         for j in 0..n - 1 {
             let i = j + 1;
             let r = ow[i];
-            let q = Cross::share(op[i]);
-            let lambda = x.lambda(q);
+            let (lambda, inv) = x.send(op[i]);
             let xa = oa[i] - ob[i];
             let t = x.dx * r;
             vl[j] = (ou[i] - t) - shift;
             vr[j] = (od[i] + t) - shift;
             al[j] = oa[i] - lambda * xa;
             ar[j] = ob[i] + lambda * xa;
-            aq[j] = q;
+            aq[j] = inv;
         }
     }
     let send_one = |i: usize| {
         let r = vo.w[i];
-        let q = Cross::share(ao.w[i]);
-        let lambda = x.lambda(q);
+        let (lambda, q) = x.send(ao.w[i]);
         let xa = ao.u[i] - ao.d[i];
         let t = x.dx * r;
         (
@@ -243,31 +243,51 @@ fn cross_send(x: &Cross, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut Pair, shi
     }
 }
 
-/// Pass 2 of [`cross_steps`]: every node's new rate and its `p`, from its old rate and `q`;
-/// returns the largest `p` (folded per lane, as the extremes).
+/// Pass 2 of [`cross_steps`]: every node's new rate and its `p`, from its old rate, the old
+/// `p` and the `1 / D` of pass 1; returns the largest `p` (folded per lane, as the extremes).
 #[inline(always)]
-fn cross_arrive<const SQRT: bool>(x: &Cross, vo: &Pair, an: &mut Pair, vn: &mut Pair) -> f64 {
+fn cross_arrive<const SQRT: bool>(
+    x: &Cross,
+    (ao, vo): (&Pair, &Pair),
+    an: &mut Pair,
+    vn: &mut Pair,
+) -> f64 {
     let len = vo.u.len();
-    assert!(vo.w.len() == len && an.w.len() == len);
+    assert!(vo.w.len() == len && an.w.len() == len && ao.w.len() == len);
     assert!(vn.u.len() == len && vn.d.len() == len && vn.w.len() == len);
-    let (nu, nd, nw, ow, aw) = (
+    let (nu, nd, nw, ow, op, aw) = (
         &vn.u[..len],
         &vn.d[..len],
         &mut vn.w[..len],
         &vo.w[..len],
+        &ao.w[..len],
         &mut an.w[..len],
     );
     for i in 0..len {
-        let (r, p) = x.solve_with::<{ cross::STEPS }, SQRT>(nu[i] - nd[i], ow[i], aw[i]);
+        let (r, p) = x.arrive::<SQRT>(nu[i] - nd[i], ow[i], op[i], aw[i]);
         nw[i] = r;
         aw[i] = p;
     }
-    // p >= 0, and the order of a maximum does not matter.
+    largest(aw)
+}
+
+/// The largest of `p >= 0` (folded per lane in chunks of known length, as the extremes; the
+/// last chunk overlaps the one before).
+#[inline(always)]
+fn largest(p: &[f64]) -> f64 {
+    let len = p.len();
     let mut acc = Acc::EMPTY;
     if len < LANES {
-        (0..len).for_each(|i| acc.fold(i, aw[i]));
+        (0..len).for_each(|i| acc.fold(i, p[i]));
     } else {
-        for_chunks(len, |o| (0..LANES).for_each(|l| acc.fold(l, aw[o + l])));
+        let full = len / LANES * LANES;
+        let last = (full < len).then_some(len - LANES);
+        for o in (0..full).step_by(LANES).chain(last) {
+            let c = &p[o..o + LANES];
+            for (l, &x) in c.iter().enumerate() {
+                acc.fold(l, x);
+            }
+        }
     }
     acc.reduce().1
 }
@@ -296,7 +316,7 @@ fn arm_loop<const SQRT: bool>(
         let (dv, shift) = vh.dv(k);
         let base = ah.base_a(k);
         let before = -0.5 * (vo.u[n] + vo.d[n]);
-        arm_track(x, arm, vo, tracking, k);
+        cross_track(x, vo, tracking, k);
         arm_send(x, arm, ao, an, vo, vn, shift);
         vn.d[0] = closure::base(vn.u[0], 0.0);
         an.d[0] = closure::base(an.u[0], base);
@@ -313,22 +333,22 @@ fn arm_loop<const SQRT: bool>(
 
 /// What node `i` of the arm's lattices sends: `(U, D, mu)` of the velocity pair and
 /// `(U_a, D_a, mu_a, q)` of the acceleration pair (`mu = m - h r`, the memory's particle path
-/// before the new rate).
+/// before the new rate), from the node's `(u, d, r, m)` and `(u_a, d_a, p, M)`.
 #[inline(always)]
-fn arm_sent(x: &Cross, arm: &Arm, o: (&Pair, &Pair), i: usize, shift: f64) -> [f64; 7] {
-    let (ao, vo) = o;
-    let r = vo.w[i];
+fn arm_sent(x: &Cross, arm: &Arm, v: [f64; 4], a: [f64; 4], shift: f64) -> [f64; 7] {
+    let [u, d, r, m] = v;
+    let [ua, da, p, ma] = a;
     let t = arm.sdx * r;
-    let q = Cross::share(ao.w[i]);
-    let ra = arm.rate(x, ao.u[i], ao.d[i], ao.f[i], q);
+    let q = Cross::share(p);
+    let ra = arm.rate(x, ua, da, ma, q);
     let ta = arm.sdx * ra;
     [
-        (vo.u[i] - t) - shift,
-        (vo.d[i] + t) - shift,
-        vo.f[i] - arm.h * r,
-        ao.u[i] - ta,
-        ao.d[i] + ta,
-        ao.f[i] - arm.h * ra,
+        (u - t) - shift,
+        (d + t) - shift,
+        m - arm.h * r,
+        ua - ta,
+        da + ta,
+        ma - arm.h * ra,
         q,
     ]
 }
@@ -343,15 +363,51 @@ fn arm_send(x: &Cross, arm: &Arm, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut 
     assert!(vo.u.len() == len && vo.d.len() == len && vo.w.len() == len && vo.f.len() == len);
     assert!(vn.u.len() == len && vn.d.len() == len && vn.w.len() == len && vn.f.len() == len);
     let n = len - 1;
-    for i in 1..n {
-        let [vu, vd, vm, au, ad, am, q] = arm_sent(x, arm, (ao, vo), i, shift);
-        (vn.u[i - 1], vn.d[i + 1], vn.f[i]) = (vu, vd, vm);
-        (an.u[i - 1], an.d[i + 1], an.f[i], an.w[i]) = (au, ad, am, q);
+    let at = |i: usize| {
+        (
+            [vo.u[i], vo.d[i], vo.w[i], vo.f[i]],
+            [ao.u[i], ao.d[i], ao.w[i], ao.f[i]],
+        )
+    };
+    {
+        // The interior, written on slices so that the loop has no bounds checks or calls.
+        let (ou, od, ow, of) = (&vo.u[..len], &vo.d[..len], &vo.w[..len], &vo.f[..len]);
+        let (oa, ob, op, om) = (&ao.u[..len], &ao.d[..len], &ao.w[..len], &ao.f[..len]);
+        let (vl, vr, vm) = (&mut vn.u[..n - 1], &mut vn.d[2..], &mut vn.f[1..n]);
+        let (al, ar) = (&mut an.u[..n - 1], &mut an.d[2..]);
+        let (am, aq) = (&mut an.f[1..n], &mut an.w[1..n]);
+        for j in 0..n - 1 {
+            let i = j + 1;
+            let v = [ou[i], od[i], ow[i], of[i]];
+            let a = [oa[i], ob[i], op[i], om[i]];
+            let [vu, vd, mu, au, ad, ma, q] = arm_sent(x, arm, v, a, shift);
+            (vl[j], vr[j], vm[j]) = (vu, vd, mu);
+            (al[j], ar[j], am[j], aq[j]) = (au, ad, ma, q);
+        }
     }
-    let [_, vd, vm, _, ad, am, q] = arm_sent(x, arm, (ao, vo), 0, shift);
+    let (v, a) = at(0);
+    let [_, vd, vm, _, ad, am, q] = arm_sent(x, arm, v, a, shift);
     (vn.d[1], vn.f[0], an.d[1], an.f[0], an.w[0]) = (vd, vm, ad, am, q);
-    let [vu, _, vm, au, _, am, q] = arm_sent(x, arm, (ao, vo), n, shift);
+    let (v, a) = at(n);
+    let [vu, _, vm, au, _, am, q] = arm_sent(x, arm, v, a, shift);
     (vn.u[n - 1], vn.f[n], an.u[n - 1], an.f[n], an.w[n]) = (vu, vm, au, am, q);
+}
+
+/// One node of pass 2: from `y`, the solve's `lin = (K, 1 / (eta0 + K))`, the old rate `r0`
+/// and its `q0`, the particle paths' `mu` and `mu_a` and the acceleration pair's numerator
+/// `num_a` (`mu_a + (1 - theta) (Z/2) x_a`, at the head `mu_a`): the new `(r, m, p, R, M)`.
+#[inline(always)]
+fn arm_node<const SQRT: bool>(
+    x: &Cross,
+    arm: &Arm,
+    (y, lin): (f64, (f64, f64)),
+    (r0, q0): (f64, f64),
+    (mu, mu_a, num_a): (f64, f64, f64),
+) -> [f64; 5] {
+    let (r, p) = x.root::<{ cross::STEPS }, SQRT>(y, lin, r0, q0);
+    let slope = x.slope(Cross::share(p)) + lin.0;
+    let ra = num_a / slope;
+    [r, mu - arm.h * r, p, ra, mu_a - arm.h * ra]
 }
 
 /// Pass 2 of [`arm_loop`]: every node's new rate, memory and `p`, then the acceleration
@@ -370,37 +426,33 @@ fn arm_arrive<const SQRT: bool>(
     assert!(an.u.len() == len && an.d.len() == len && an.w.len() == len && an.f.len() == len);
     assert!(vn.d.len() == len && vn.w.len() == len && vn.f.len() == len);
     let n = len - 1;
-    let mut peak: f64 = 0.0;
-    // The head's stress vanishes: sigma(r') + h r' = mu (K = h), then u' = d' + (1 - theta) dx r'.
-    let (k_head, k_body) = ((arm.h, arm.head_inv_lin), (x.k, x.inv_lin));
-    for i in 0..len {
-        let head = i == n;
-        let (y, lin) = if head {
-            (vn.f[i], k_head)
-        } else {
-            (vn.f[i] + arm.half_zt * (vn.u[i] - vn.d[i]), k_body)
-        };
-        let q0 = an.w[i];
-        let (r, p) = x.root::<{ cross::STEPS }, SQRT>(y, lin, vo.w[i], q0);
-        let mu = vn.f[i];
-        vn.w[i] = r;
-        vn.f[i] = mu - arm.h * r;
-        an.w[i] = p;
-        peak = peak.max(p);
-        let slope = x.slope(Cross::share(p)) + lin.0;
-        let mu_a = an.f[i];
-        let ra = if head {
-            mu_a / slope
-        } else {
-            (mu_a + arm.half_zt * (an.u[i] - an.d[i])) / slope
-        };
-        an.f[i] = mu_a - arm.h * ra;
-        if head {
-            vn.u[i] = vn.d[i] + arm.sdx * r;
-            an.u[i] = an.d[i] + arm.sdx * ra;
+    {
+        let (nu, nd, nw, nf) = (&vn.u[..n], &vn.d[..n], &mut vn.w[..n], &mut vn.f[..n]);
+        let (ua, da, aw, af) = (&an.u[..n], &an.d[..n], &mut an.w[..n], &mut an.f[..n]);
+        let ow = &vo.w[..n];
+        for i in 0..n {
+            let (mu, mu_a) = (nf[i], af[i]);
+            let y = mu + arm.half_zt * (nu[i] - nd[i]);
+            let num_a = mu_a + arm.half_zt * (ua[i] - da[i]);
+            let [r, m, p, _, ma] = arm_node::<SQRT>(
+                x,
+                arm,
+                (y, (x.k, x.inv_lin)),
+                (ow[i], aw[i]),
+                (mu, mu_a, num_a),
+            );
+            (nw[i], nf[i], aw[i], af[i]) = (r, m, p, ma);
         }
     }
-    peak
+    // The head's stress vanishes: sigma(r') + h r' = mu (K = h), then u' = d' + (1 - theta) dx r'.
+    let (mu, mu_a) = (vn.f[n], an.f[n]);
+    let head = (arm.h, arm.head_inv_lin);
+    let [r, m, p, ra, ma] =
+        arm_node::<SQRT>(x, arm, (mu, head), (vo.w[n], an.w[n]), (mu, mu_a, mu_a));
+    (vn.w[n], vn.f[n], an.w[n], an.f[n]) = (r, m, p, ma);
+    vn.u[n] = vn.d[n] + arm.sdx * r;
+    an.u[n] = an.d[n] + arm.sdx * ra;
+    largest(&an.w[..len])
 }
 
 /// The AVX2 entry point: the portable code compiled with AVX2 enabled.

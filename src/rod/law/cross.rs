@@ -63,7 +63,7 @@
 //! of `Y`, with `|r'| >= |Y| / (eta0 + K)` (as `sigma(r) <= eta0 r`). Then `s' = (Z/2) (u' - d')
 //! - K r'` (no evaluation of the law) and `p' = (u' + d') / 2`.
 //!
-//! [`solve`] takes Newton steps from the node's own rate one step earlier (the particle path,
+//! [`Cross::root`] takes Newton steps from the node's own rate one step earlier (the particle path,
 //! so the start is `O(dt)` away where the solution is smooth), or from 0 when that rate has the
 //! other sign. On a concave increasing function a Newton step from above lands below the root,
 //! and steps from below rise monotonically towards it without passing it; the result is kept at
@@ -86,8 +86,12 @@
 //!
 //! # Cost
 //!
-//! Per node and internal step: three divisions (`q`, `lambda`, the Newton step) and one power,
-//! a square root for the default exponent 0.5 and the project's `exp` and `ln` otherwise. The
+//! Per node and internal step of the Maxwell rod: one division and one power, a square root for
+//! the default exponent 0.5 and the project's `exp` and `ln` otherwise. With `P = 1 + p` the
+//! law's `q = 1 / P`, `sigma' + K = D / P^2`, `D = eta0 (1 + (1 - n) p) + K P^2`, so the node's
+//! `1 / D` at its grid time gives both its `lambda = K P^2 / D` (which it sends) and its next
+//! Newton step `g / (sigma' + K) = (eta0 h + (K h - a) P) P / D` ([`Cross::send`],
+//! [`Cross::arrive`]: the same step as [`Cross::root`] with one step, rounded otherwise). The
 //! kernel's passes are plain loops without calls, which the compiler vectorizes in the AVX2
 //! variant (the same source compiled with AVX2 enabled: the same bits, tested):
 //! `benches/rod.rs` (`Cross0.5`, `Cross0.8`).
@@ -362,9 +366,43 @@ impl Cross {
         self.stress(u, d, r) * self.inv_e + f + self.half_dt * r
     }
 
+    /// What a node of the Maxwell rod with the `p` of its rate needs in one step, with one
+    /// division: `(lambda, 1 / D)`, `D = eta0 (1 + (1 - n) p) + K (1 + p)^2`, so that
+    /// `sigma' + K = D / (1 + p)^2` and `lambda = K / (sigma' + K) = K (1 + p)^2 / D` (see "Cost"
+    /// in the module docs).
+    #[inline(always)]
+    pub fn send(&self, p: f64) -> (f64, f64) {
+        let onep = 1.0 + p;
+        let sq = onep * onep;
+        let inv = 1.0 / (self.eta0 * (1.0 + (1.0 - self.n) * p) + self.k * sq);
+        (self.k * sq * inv, inv)
+    }
+
+    /// The Maxwell rod's new rate `r'` and its `p` at a node with `u' - d' = x`: one Newton step
+    /// from the node's old rate `r0` with its `p0` and the `1 / D` of [`Cross::send`], written
+    /// with that one division (`g / (sigma' + K) = (eta0 h + (K h - a) (1 + p)) (1 + p) / D`);
+    /// from the lower bound `a / (eta0 + K)` (the step from 0) when `r0` has the other sign.
+    #[inline(always)]
+    pub fn arrive<const SQRT: bool>(&self, x: f64, r0: f64, p0: f64, inv: f64) -> (f64, f64) {
+        let y = self.half_z * x;
+        let a = y.abs();
+        let lower = a * self.inv_lin;
+        let h = r0.abs();
+        let onep = 1.0 + p0;
+        let next = h - (self.eta0 * h + (self.k * h - a) * onep) * onep * inv;
+        let same = r0 * y > 0.0;
+        let h = if same && next > lower { next } else { lower };
+        let p = if SQRT {
+            (h * self.inv_rate).sqrt()
+        } else {
+            self.power(h)
+        };
+        (h.copysign(y), p)
+    }
+
     /// The new rate `r'` and its `p` of a node with `u' - d' = x`, by `STEPS` Newton steps from
     /// the node's old rate `r0` with its `q0` (see the module docs).
-    #[inline(always)]
+    #[cfg(test)]
     pub fn solve<const STEPS: usize>(&self, x: f64, r0: f64, q0: f64) -> (f64, f64) {
         self.solve_with::<STEPS, false>(x, r0, q0)
     }
@@ -372,7 +410,7 @@ impl Cross {
     /// [`Cross::solve`], with the power a square root when `SQRT` (for `n = 1/2`, where
     /// [`num::pow`] gives the same bits): code without calls or branches, which the compiler
     /// can vectorize.
-    #[inline(always)]
+    #[cfg(test)]
     pub fn solve_with<const STEPS: usize, const SQRT: bool>(
         &self,
         x: f64,
@@ -542,6 +580,45 @@ mod tests {
             }
         }
         assert_eq!(c.solve::<1>(0.0, 3.0, 0.5).0, 0.0);
+    }
+
+    #[test]
+    fn the_one_division_step_is_the_newton_step() {
+        // `send` and `arrive` against one step of `solve`, over the exponent range, grids,
+        // half rates, stresses and starts: the same step, rounded otherwise.
+        let mut worst: f64 = 0.0;
+        for n in [EXPONENT_MIN, 0.5, 0.8, EXPONENT_MAX] {
+            for cells in [10.0, 100.0, 1e4] {
+                for half_rate in [1e-3, 1.0, 1e6] {
+                    let c = law(cells, half_rate, n);
+                    for j in 0..=30 {
+                        let y = 10f64.powf(-6.0 + 0.5 * f64::from(j));
+                        let (root, _) = c.solve::<60>(y / c.half_z, 0.0, 1.0);
+                        for start in [0.5 * root, 0.9 * root, 2.0 * root, -root] {
+                            let p0 = c.power(start);
+                            let (want, _) = c.solve::<1>(y / c.half_z, start, Cross::share(p0));
+                            let (_, inv) = c.send(p0);
+                            let (got, p) = c.arrive::<false>(y / c.half_z, start, p0, inv);
+                            let rel = ((got - want) / want).abs();
+                            worst = worst.max(rel);
+                            assert!(rel < 1e-12, "n {n} N {cells} y {y} start {start}: {rel}");
+                            assert_eq!(p, c.power(got));
+                        }
+                    }
+                }
+            }
+        }
+        println!("one-division step against the Newton step: {worst:.1e} relative");
+        // lambda = dx / (2 sigma' / Z + dx).
+        let c = law(100.0, 1.0, 0.8);
+        for p in [0.0, 0.3, 10.0, 1e6] {
+            let (lambda, _) = c.send(p);
+            let want = c.lambda(Cross::share(p));
+            assert!(
+                ((lambda - want) / want).abs() < 1e-14,
+                "p {p}: {lambda} vs {want}"
+            );
+        }
     }
 
     #[test]
