@@ -429,6 +429,9 @@ const RUNS: usize = 64;
 /// finite with room to spare.
 const LIMIT: f64 = 1e300;
 
+/// [`LIMIT`] for the rate-dependent dashpot (see `law::cross`, "Value bound").
+const CROSS_LIMIT: f64 = 1e100;
+
 impl Velocity {
     fn new(nodes: usize, memory: bool, viscous: bool) -> Velocity {
         Velocity {
@@ -960,7 +963,14 @@ impl Rod {
         st.bound = (st.bound + n * (2.0 + dt) * g * inject + seg.dv0.abs()) * growth * rounding;
         // The compression adds dt (v(0) - v(L)) per step, |v(0) - v(L)| <= bound.
         st.bound_compression = (st.bound_compression + n * dt * st.bound) * rounding;
-        st.bound * (1.0 + self.grid.coeffs.beta) <= LIMIT && st.bound_compression <= LIMIT
+        // The rate-dependent dashpot's one-division forms multiply a rate by powers of it: far
+        // from overflow below CROSS_LIMIT (see `law::cross`), the checked path above.
+        let limit = if c.cross.is_some() {
+            CROSS_LIMIT
+        } else {
+            LIMIT
+        };
+        st.bound * (1.0 + self.grid.coeffs.beta) <= limit && st.bound_compression <= LIMIT
     }
 
     /// The acceleration pair's internal steps up to grid step `last`, from the committed lattice
@@ -1249,12 +1259,9 @@ impl Rod {
         let lat = &self.acc[self.cur];
         match &self.grid.coeffs.cross {
             Some(x) => (0..self.grid.nodes)
-                .map(|i| {
-                    let q = law::cross::Cross::share(lat.w[i]);
-                    match &x.arm {
-                        Some(arm) => arm.stress_rate(x, lat.u[i], lat.d[i], lat.f[i], q),
-                        None => x.stress_rate(lat.u[i], lat.d[i], q),
-                    }
+                .map(|i| match &x.arm {
+                    Some(arm) => arm.stress_rate(x, lat.u[i], lat.d[i], lat.f[i], lat.w[i]),
+                    None => x.stress_rate(lat.u[i], lat.d[i], law::cross::Cross::share(lat.w[i])),
                 })
                 .collect(),
             None => self.q_profile(lat),
@@ -1495,8 +1502,8 @@ impl Rod {
             u - (lat.d[i - 1] + arm.sdx * lat.w[i - 1] - dv)
         };
         let y = (lat.f[i] - arm.h * lat.w[i]) + arm.half_zt * diff;
-        let q = law::cross::Cross::share(acc.w[i]);
-        let (r, _) = x.root::<{ law::cross::STEPS }, false>(y, (x.k, x.inv_lin), lat.w[i], q);
+        let (_, inv) = arm.factors(x, acc.w[i]);
+        let (r, _) = x.arrive_y::<false>(y, (x.k, x.inv_lin), lat.w[i], acc.w[i], inv);
         arm.stress(x, u, u - diff, r)
     }
 
@@ -1526,7 +1533,7 @@ impl Rod {
             let u = d + arm.sdx * r;
             return 0.5 * (u + d);
         }
-        let rate = |i: usize| arm.rate(x, lat.u[i], lat.d[i], lat.f[i], Cross::share(lat.w[i]));
+        let rate = |i: usize| arm.rate(lat.u[i], lat.d[i], lat.f[i], arm.factors(x, lat.w[i]).0);
         let d = lat.d[j] + arm.sdx * rate(j);
         let mu_a = lat.f[n] - arm.h * rate(n);
         let ra = mu_a / (x.slope(Cross::share(p)) + arm.h);

@@ -184,7 +184,8 @@ fn cross_loop<const SQRT: bool>(
 }
 
 /// Pass 1 of [`cross_steps`]: every node sends (the velocity pair `u - dx r`, `d + dx r`, the
-/// acceleration pair `u_a - lambda x_a`, `d_a + lambda x_a`), renews its viscous-strain field,
+/// acceleration pair `u_a - lambda x_a`, `d_a + lambda x_a`), renews its viscous-strain field
+/// in the same loop,
 /// and leaves its `1 / D` ([`Cross::send`]) in the acceleration pair's new `w` for pass 2.
 #[inline(always)]
 fn cross_send(x: &Cross, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut Pair, shift: f64) {
@@ -197,15 +198,16 @@ fn cross_send(x: &Cross, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut Pair, shi
     // Interior nodes send both ways (the same operations as `send_one` below, written out so
     // that the loop has no calls).
     {
-        let (ou, od, ow, oa, ob, op) = (
-            &vo.u[..],
-            &vo.d[..],
-            &vo.w[..],
-            &ao.u[..],
-            &ao.d[..],
-            &ao.w[..],
+        let (ou, od, ow, of, oa, ob, op) = (
+            &vo.u[..len],
+            &vo.d[..len],
+            &vo.w[..len],
+            &vo.f[..len],
+            &ao.u[..len],
+            &ao.d[..len],
+            &ao.w[..len],
         );
-        let (vl, vr) = (&mut vn.u[..n - 1], &mut vn.d[2..]);
+        let (vl, vr, nf) = (&mut vn.u[..n - 1], &mut vn.d[2..], &mut vn.f[1..n]);
         let (al, ar) = (&mut an.u[..n - 1], &mut an.d[2..]);
         let aq = &mut an.w[1..n];
         for j in 0..n - 1 {
@@ -216,6 +218,7 @@ fn cross_send(x: &Cross, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut Pair, shi
             let t = x.dx * r;
             vl[j] = (ou[i] - t) - shift;
             vr[j] = (od[i] + t) - shift;
+            nf[j] = of[i] + x.dt * r;
             al[j] = oa[i] - lambda * xa;
             ar[j] = ob[i] + lambda * xa;
             aq[j] = inv;
@@ -238,7 +241,7 @@ fn cross_send(x: &Cross, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut Pair, shi
     (vn.d[1], an.d[1], an.w[0]) = (vd, ad, q);
     let (vu, _, au, _, q) = send_one(n);
     (vn.u[n - 1], an.u[n - 1], an.w[n]) = (vu, au, q);
-    for i in 0..len {
+    for i in [0, n] {
         vn.f[i] = vo.f[i] + x.dt * vo.w[i];
     }
 }
@@ -320,7 +323,7 @@ fn arm_loop<const SQRT: bool>(
         arm_send(x, arm, ao, an, vo, vn, shift);
         vn.d[0] = closure::base(vn.u[0], 0.0);
         an.d[0] = closure::base(an.u[0], base);
-        let pmax = arm_arrive::<SQRT>(x, arm, vo, an, vn);
+        let pmax = arm_arrive::<SQRT>(x, arm, (ao, vo), an, vn);
         if pmax > *peak_p {
             *peak_p = pmax;
         }
@@ -332,15 +335,16 @@ fn arm_loop<const SQRT: bool>(
 }
 
 /// What node `i` of the arm's lattices sends: `(U, D, mu)` of the velocity pair and
-/// `(U_a, D_a, mu_a, q)` of the acceleration pair (`mu = m - h r`, the memory's particle path
-/// before the new rate), from the node's `(u, d, r, m)` and `(u_a, d_a, p, M)`.
+/// `(U_a, D_a, mu_a, 1 / D)` of the acceleration pair (`mu = m - h r`, the memory's particle
+/// path before the new rate; `1 / D` of [`Arm::factors`]), from the node's `(u, d, r, m)` and
+/// `(u_a, d_a, p, M)`.
 #[inline(always)]
 fn arm_sent(x: &Cross, arm: &Arm, v: [f64; 4], a: [f64; 4], shift: f64) -> [f64; 7] {
     let [u, d, r, m] = v;
     let [ua, da, p, ma] = a;
     let t = arm.sdx * r;
-    let q = Cross::share(p);
-    let ra = arm.rate(x, ua, da, ma, q);
+    let (f0, q) = arm.factors(x, p);
+    let ra = arm.rate(ua, da, ma, f0);
     let ta = arm.sdx * ra;
     [
         (u - t) - shift,
@@ -354,7 +358,7 @@ fn arm_sent(x: &Cross, arm: &Arm, v: [f64; 4], a: [f64; 4], shift: f64) -> [f64;
 }
 
 /// Pass 1 of [`arm_loop`]: every node sends; its particle path leaves `mu` in the new `f` of
-/// both pairs and `q` in the acceleration pair's new `w`, for pass 2.
+/// both pairs and `1 / D` in the acceleration pair's new `w`, for pass 2.
 #[inline(always)]
 fn arm_send(x: &Cross, arm: &Arm, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut Pair, shift: f64) {
     let len = ao.u.len();
@@ -393,23 +397,6 @@ fn arm_send(x: &Cross, arm: &Arm, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut 
     (vn.u[n - 1], vn.f[n], an.u[n - 1], an.f[n], an.w[n]) = (vu, vm, au, am, q);
 }
 
-/// One node of pass 2: from `y`, the solve's `lin = (K, 1 / (eta0 + K))`, the old rate `r0`
-/// and its `q0`, the particle paths' `mu` and `mu_a` and the acceleration pair's numerator
-/// `num_a` (`mu_a + (1 - theta) (Z/2) x_a`, at the head `mu_a`): the new `(r, m, p, R, M)`.
-#[inline(always)]
-fn arm_node<const SQRT: bool>(
-    x: &Cross,
-    arm: &Arm,
-    (y, lin): (f64, (f64, f64)),
-    (r0, q0): (f64, f64),
-    (mu, mu_a, num_a): (f64, f64, f64),
-) -> [f64; 5] {
-    let (r, p) = x.root::<{ cross::STEPS }, SQRT>(y, lin, r0, q0);
-    let slope = x.slope(Cross::share(p)) + lin.0;
-    let ra = num_a / slope;
-    [r, mu - arm.h * r, p, ra, mu_a - arm.h * ra]
-}
-
 /// Pass 2 of [`arm_loop`]: every node's new rate, memory and `p`, then the acceleration
 /// pair's rate and memory from the new `sigma'`; the free head (`s' = 0`) closes `u'` from its
 /// rate. Returns the largest `p`.
@@ -417,39 +404,35 @@ fn arm_node<const SQRT: bool>(
 fn arm_arrive<const SQRT: bool>(
     x: &Cross,
     arm: &Arm,
-    vo: &Pair,
+    (ao, vo): (&Pair, &Pair),
     an: &mut Pair,
     vn: &mut Pair,
 ) -> f64 {
     let len = vn.u.len();
-    assert!(vo.w.len() == len);
+    assert!(vo.w.len() == len && ao.w.len() == len);
     assert!(an.u.len() == len && an.d.len() == len && an.w.len() == len && an.f.len() == len);
     assert!(vn.d.len() == len && vn.w.len() == len && vn.f.len() == len);
     let n = len - 1;
     {
         let (nu, nd, nw, nf) = (&vn.u[..n], &vn.d[..n], &mut vn.w[..n], &mut vn.f[..n]);
         let (ua, da, aw, af) = (&an.u[..n], &an.d[..n], &mut an.w[..n], &mut an.f[..n]);
-        let ow = &vo.w[..n];
+        let (ow, op) = (&vo.w[..n], &ao.w[..n]);
         for i in 0..n {
             let (mu, mu_a) = (nf[i], af[i]);
             let y = mu + arm.half_zt * (nu[i] - nd[i]);
-            let num_a = mu_a + arm.half_zt * (ua[i] - da[i]);
-            let [r, m, p, _, ma] = arm_node::<SQRT>(
-                x,
-                arm,
-                (y, (x.k, x.inv_lin)),
-                (ow[i], aw[i]),
-                (mu, mu_a, num_a),
-            );
-            (nw[i], nf[i], aw[i], af[i]) = (r, m, p, ma);
+            let lin = (x.k, x.inv_lin);
+            let (r, p) = x.arrive_y::<SQRT>(y, lin, ow[i], op[i], aw[i]);
+            let ra = (mu_a + arm.half_zt * (ua[i] - da[i])) * arm.compliance(x, p);
+            (nw[i], nf[i], aw[i], af[i]) = (r, mu - arm.h * r, p, mu_a - arm.h * ra);
         }
     }
-    // The head's stress vanishes: sigma(r') + h r' = mu (K = h), then u' = d' + (1 - theta) dx r'.
+    // The head's stress vanishes: sigma(r') + h r' = mu (K = h), then u' = d' + (1 - theta) dx r'
+    // (scalar code, with its own K).
     let (mu, mu_a) = (vn.f[n], an.f[n]);
     let head = (arm.h, arm.head_inv_lin);
-    let [r, m, p, ra, ma] =
-        arm_node::<SQRT>(x, arm, (mu, head), (vo.w[n], an.w[n]), (mu, mu_a, mu_a));
-    (vn.w[n], vn.f[n], an.w[n], an.f[n]) = (r, m, p, ma);
+    let (r, p) = x.root::<{ cross::STEPS }, SQRT>(mu, head, vo.w[n], Cross::share(ao.w[n]));
+    let ra = mu_a / (x.slope(Cross::share(p)) + arm.h);
+    (vn.w[n], vn.f[n], an.w[n], an.f[n]) = (r, mu - arm.h * r, p, mu_a - arm.h * ra);
     vn.u[n] = vn.d[n] + arm.sdx * r;
     an.u[n] = an.d[n] + arm.sdx * ra;
     largest(&an.w[..len])

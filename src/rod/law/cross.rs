@@ -81,8 +81,10 @@
 //! convex combination, growth factor 1, as for the linear laws. The rod's bound covers `u, d` of
 //! both pairs; the rate follows from them (`|r| <= |u - d| / dx`) and `p` from the rate, and
 //! neither reaches a stress but through `K |r| <= |Y|`, so the stresses stay within `Z` times
-//! the bound. A `p` that overflows (an absurd rate) gives `q = 0`: a vanishing viscosity, no
-//! NaN.
+//! the bound. The one-division forms of "Cost" multiply a rate by powers of `1 + p`: the rod
+//! takes its unchecked steps with this law only while the bound keeps `u, d` below `1e100`
+//! (then `|r| / r_h`, `(1 + p)^2` and those products stay far below overflow on every grid the
+//! parameters allow), and checks every step for non-finite values above.
 //!
 //! # Cost
 //!
@@ -384,12 +386,25 @@ impl Cross {
     /// from the lower bound `a / (eta0 + K)` (the step from 0) when `r0` has the other sign.
     #[inline(always)]
     pub fn arrive<const SQRT: bool>(&self, x: f64, r0: f64, p0: f64, inv: f64) -> (f64, f64) {
-        let y = self.half_z * x;
+        self.arrive_y::<SQRT>(self.half_z * x, (self.k, self.inv_lin), r0, p0, inv)
+    }
+
+    /// [`Cross::arrive`] for `sigma(r') + K r' = y` with `lin = (K, 1 / (eta0 + K))` and the
+    /// `1 / D` of that `K`.
+    #[inline(always)]
+    pub fn arrive_y<const SQRT: bool>(
+        &self,
+        y: f64,
+        (k, inv_lin): (f64, f64),
+        r0: f64,
+        p0: f64,
+        inv: f64,
+    ) -> (f64, f64) {
         let a = y.abs();
-        let lower = a * self.inv_lin;
+        let lower = a * inv_lin;
         let h = r0.abs();
         let onep = 1.0 + p0;
-        let next = h - (self.eta0 * h + (self.k * h - a) * onep) * onep * inv;
+        let next = h - (self.eta0 * h + (k * h - a) * onep) * onep * inv;
         let same = r0 * y > 0.0;
         let h = if same && next > lower { next } else { lower };
         let p = if SQRT {
@@ -467,17 +482,40 @@ impl Arm {
         self.stress(x, u, d, r) * x.inv_e - m * self.inv_e_inf
     }
 
-    /// A node's rate `R` of the acceleration pair from its `(u_a, d_a)`, memory `M` and the
-    /// `q` of its rate: `(sigma' + K_0) R = M + (1 - theta) (Z / 2) (u_a - d_a)`.
+    /// What a node with the `p` of its rate needs in one step: `(P^2 / D_0, 1 / D)` with
+    /// `P = 1 + p`, `D_0 = eta0 (1 + (1 - n) p) + K_0 P^2` and `D` the same with `K`, so that
+    /// `1 / (sigma' + K_0) = P^2 / D_0` and `1 / D` serves the node's next Newton step
+    /// ([`Cross::arrive_y`]): two divisions.
     #[inline(always)]
-    pub fn rate(&self, x: &Cross, u: f64, d: f64, m: f64, q: f64) -> f64 {
-        (m + self.half_zt * (u - d)) / (x.slope(q) + self.k0)
+    pub fn factors(&self, x: &Cross, p: f64) -> (f64, f64) {
+        let onep = 1.0 + p;
+        let sq = onep * onep;
+        let base = x.eta0 * (1.0 + (1.0 - x.n) * p);
+        (sq / (base + self.k0 * sq), 1.0 / (base + x.k * sq))
     }
 
-    /// The stress rate `S = (Z / 2) (u_a - d_a) - k_s R` of a node of the acceleration pair.
+    /// `1 / (sigma' + K) = P^2 / D` of the `p` of a node's new rate: one division.
     #[inline(always)]
-    pub fn stress_rate(&self, x: &Cross, u: f64, d: f64, m: f64, q: f64) -> f64 {
-        x.half_z * (u - d) - self.ks * self.rate(x, u, d, m, q)
+    pub fn compliance(&self, x: &Cross, p: f64) -> f64 {
+        let onep = 1.0 + p;
+        let sq = onep * onep;
+        sq / (x.eta0 * (1.0 + (1.0 - x.n) * p) + x.k * sq)
+    }
+
+    /// A node's rate `R` of the acceleration pair from its `(u_a, d_a)`, memory `M` and the
+    /// `P^2 / D_0` of its `p` ([`Arm::factors`]): `(sigma' + K_0) R = M + (1 - theta) (Z / 2)
+    /// (u_a - d_a)`.
+    #[inline(always)]
+    pub fn rate(&self, u: f64, d: f64, m: f64, f0: f64) -> f64 {
+        (m + self.half_zt * (u - d)) * f0
+    }
+
+    /// The stress rate `S = (Z / 2) (u_a - d_a) - k_s R` of a node of the acceleration pair with
+    /// the `p` of its rate.
+    #[inline(always)]
+    pub fn stress_rate(&self, x: &Cross, u: f64, d: f64, m: f64, p: f64) -> f64 {
+        let (f0, _) = self.factors(x, p);
+        x.half_z * (u - d) - self.ks * self.rate(u, d, m, f0)
     }
 }
 
