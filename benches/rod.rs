@@ -124,7 +124,9 @@ fn main() {
 /// rows `(N, name, portable, avx2)` of the same run, each kernel against itself, with the
 /// issue's targets (at most 3 times for the exponent 0.5, 10 times for the others).
 fn rate_dependence(rows: &[(u32, String, f64, Option<f64>)]) {
-    println!("\n# The rate-dependent dashpot over the linear Maxwell rod, per cell update (same run)");
+    println!(
+        "\n# The rate-dependent dashpot over the linear Maxwell rod, per cell update (same run)"
+    );
     println!(
         "{:>7} {:>11} {:>9} {:>9} {:>7} {:>9}",
         "N", "material", "portable", "avx2", "target", "verdict"
@@ -133,7 +135,10 @@ fn rate_dependence(rows: &[(u32, String, f64, Option<f64>)]) {
         let Some(base) = rows.iter().find(|r| r.0 == cells && r.1 == "Maxwell") else {
             continue;
         };
-        for r in rows.iter().filter(|r| r.0 == cells && r.1.contains("Cross")) {
+        for r in rows
+            .iter()
+            .filter(|r| r.0 == cells && r.1.contains("Cross"))
+        {
             let target = if r.1.ends_with("0.5") { 3.0 } else { 10.0 };
             let portable = r.2 / base.2;
             let avx2 = r.3.zip(base.3).map(|(a, b)| a / b);

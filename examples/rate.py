@@ -90,7 +90,8 @@ def one_case(spine, level, rate, cells, rise=None):
     model = fitter.model(e, eta)
     pn, pl = peaks(t, head, plateau), peaks(t, model, plateau)
     row = dict(level_g=level, onset_g_s=level / rise, rise_s=rise, youngsModulus=e, viscosity=eta,
-               area_error=err, runs=fitter.runs, peak_strain_by_0_3_s=strain, peaks_nonlinear=pn, peaks_fit=pl)
+               area_error=err, runs=fitter.runs, peak_strain_by_0_3_s=strain,
+               peaks_nonlinear=pn, peaks_fit=pl)
     if len(pn) == 2:
         row["first_over_second_nonlinear"] = pn[0][1] / pn[1][1]
     if len(pl) == 2:

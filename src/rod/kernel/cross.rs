@@ -6,7 +6,7 @@ use crate::rod::closure;
 use crate::rod::law::cross::{self, Arm, Cross};
 
 /// The stress and strain extremes of the rate-dependent rod's velocity lattice `lat` into
-/// `tracking`, `k` internal steps after the first (see [`super::law::cross`]). Inlined, so that
+/// `tracking`, `k` internal steps after the first (see [`crate::rod::law::cross`]). Inlined, so that
 /// the steps' AVX2 variant has its own copy.
 #[inline(always)]
 pub(crate) fn cross_track(x: &Cross, lat: &Pair, tracking: &mut Tracking, k: u64) {
@@ -86,7 +86,7 @@ fn track(
 }
 
 /// The internal steps of both pairs of the rate-dependent Maxwell rod, in lockstep (see
-/// [`super::law::cross`]): the velocity pair's lattices `vel` in `vel_order`, the acceleration
+/// [`crate::rod::law::cross`]): the velocity pair's lattices `vel` in `vel_order`, the acceleration
 /// pair's `acc` in `acc_order`; the acceleration pair's `w` carries the velocity pair's
 /// `p = (|r| / r_h)^n` at the same grid time. A free head (the parameters refuse a head mass
 /// with this law). The same source for every variant: the AVX2 one is the portable code

@@ -74,7 +74,7 @@
 //! `O(dt^2)` in `r'`, which enters the next values as `dx r'`, `O(dt^3)` per step: the scheme
 //! stays second order (a linearly implicit trapezoidal rule; `tests/rod_cross.rs` measures the
 //! order). More steps converge to the root to round-off from any start within a factor of 2 of
-//! it ([`tests`]), at one power per step.
+//! it (the module's tests), at one power per step.
 //!
 //! Value bound: `0 <= K |r'| <= |Y|` (`|r'|` at most the root), so `dx r' = lambda (u' - d')`
 //! with `0 <= lambda <= 1` and, one step later, `u' - dx r' = (1 - lambda) u' + lambda d'`: a
@@ -93,10 +93,14 @@
 //! law's `q = 1 / P`, `sigma' + K = D / P^2`, `D = eta0 (1 + (1 - n) p) + K P^2`, so the node's
 //! `1 / D` at its grid time gives both its `lambda = K P^2 / D` (which it sends) and its next
 //! Newton step `g / (sigma' + K) = (eta0 h + (K h - a) P) P / D` ([`Cross::send`],
-//! [`Cross::arrive`]: the same step as [`Cross::root`] with one step, rounded otherwise). The
-//! kernel's passes are plain loops without calls, which the compiler vectorizes in the AVX2
-//! variant (the same source compiled with AVX2 enabled: the same bits, tested):
-//! `benches/rod.rs` (`Cross0.5`, `Cross0.8`).
+//! [`Cross::arrive`]: the same step as [`Cross::root`] with one step, rounded otherwise). In
+//! the standard linear solid's arm the node's own rate needs `P^2 / D_0` (with `K_0`) and its
+//! next step `1 / D`, and the acceleration pair's new rate `P'^2 / D'` of the new `p`: three
+//! divisions and one power ([`Arm::factors`], [`Arm::compliance`]); the free head keeps its
+//! own scalar solve ([`Cross::root`]). The kernel's passes are plain loops without calls,
+//! which the compiler vectorizes in the AVX2 variant (the same source compiled with AVX2
+//! enabled: the same bits, tested): `benches/rod.rs` (`Cross0.5`, `Cross0.8`, `SLSCross0.5`,
+//! `SLSCross0.8`, and their ratios to the linear Maxwell rod against issue 17's targets).
 //!
 //! # The acceleration pair
 //!
