@@ -960,11 +960,10 @@ fn with_logging_off_the_validity_warning_reaches_an_fmi2_host_only() {
 
 #[test]
 fn rate_dependent_viscosity_through_both_versions() {
-    // value references 39, 40, 41: rateDependentViscosity (Boolean), halfViscosityStrainRate,
-    // viscosityRateExponent.
-    const RATE: u32 = 39;
-    const HALF_RATE: u32 = 40;
-    const EXPONENT: u32 = 41;
+    // rateDependentViscosity (Boolean), halfViscosityStrainRate, viscosityRateExponent.
+    const RATE: u32 = vr::RATE_DEPENDENT_VISCOSITY;
+    const HALF_RATE: u32 = vr::HALF_VISCOSITY_STRAIN_RATE;
+    const EXPONENT: u32 = vr::VISCOSITY_RATE_EXPONENT;
     for v in [V::Two, V::Three] {
         let (fr, fi) = match v {
             V::Two => ("fmi2SetReal", "fmi2SetInteger"),
@@ -1073,9 +1072,9 @@ fn the_resolution_warning_follows_the_smallest_effective_relaxation_time() {
     for v in [V::Two, V::Three] {
         let mut s = Slave::new(v);
         logging_on(&s, v);
-        assert_eq!(s.set_bool(39, true), OK);
-        assert_eq!(s.set(40, 1e-3), OK);
-        assert_eq!(s.set(41, 0.9), OK);
+        assert_eq!(s.set_bool(vr::RATE_DEPENDENT_VISCOSITY, true), OK);
+        assert_eq!(s.set(vr::HALF_VISCOSITY_STRAIN_RATE, 1e-3), OK);
+        assert_eq!(s.set(vr::VISCOSITY_RATE_EXPONENT, 0.9), OK);
         assert_eq!(s.set_int(CELLS, 10), OK);
         s.init();
         assert_eq!(s.exit_init(), OK, "{}", s.last());
@@ -1092,9 +1091,9 @@ fn the_resolution_warning_follows_the_smallest_effective_relaxation_time() {
         // The same in the standard linear solid's arm, naming the arm.
         let mut a = Slave::new(v);
         logging_on(&a, v);
-        assert_eq!(a.set_bool(39, true), OK);
-        assert_eq!(a.set(40, 1e-3), OK);
-        assert_eq!(a.set(41, 0.9), OK);
+        assert_eq!(a.set_bool(vr::RATE_DEPENDENT_VISCOSITY, true), OK);
+        assert_eq!(a.set(vr::HALF_VISCOSITY_STRAIN_RATE, 1e-3), OK);
+        assert_eq!(a.set(vr::VISCOSITY_RATE_EXPONENT, 0.9), OK);
         assert_eq!(a.set_int(CELLS, 10), OK);
         assert_eq!(a.set_int(MATERIAL, 3), OK);
         a.init();
