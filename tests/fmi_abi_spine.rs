@@ -983,11 +983,10 @@ fn with_logging_off_the_validity_warning_reaches_an_fmi2_host_only() {
 
 #[test]
 fn rate_dependent_viscosity_through_both_versions() {
-    // value references 39, 40, 41: rateDependentViscosity (Boolean), halfViscosityStrainRate,
-    // viscosityRateExponent.
-    const RATE: u32 = 39;
-    const HALF_RATE: u32 = 40;
-    const EXPONENT: u32 = 41;
+    // rateDependentViscosity (Boolean), halfViscosityStrainRate, viscosityRateExponent.
+    const RATE: u32 = vr::RATE_DEPENDENT_VISCOSITY;
+    const HALF_RATE: u32 = vr::HALF_VISCOSITY_STRAIN_RATE;
+    const EXPONENT: u32 = vr::VISCOSITY_RATE_EXPONENT;
     for v in [V::Two, V::Three] {
         let (fr, fi) = match v {
             V::Two => ("fmi2SetReal", "fmi2SetInteger"),
@@ -1051,13 +1050,40 @@ fn rate_dependent_viscosity_through_both_versions() {
             );
         }
         assert!((s.get(HEAD_ACC) - linear).abs() > 0.1, "the law must show");
-        // The standard linear solid does not have it yet: refused at initialization.
+        // The standard linear solid's arm has it too, the same bits as the core's.
         let mut t = Slave::new(v);
         assert_eq!(t.set_bool(RATE, true), OK);
         assert_eq!(t.set_int(MATERIAL, 3), OK);
         t.init();
-        assert_eq!(t.exit_init(), ERROR);
-        assert!(t.last().contains("Maxwell material only"), "{}", t.last());
+        assert_eq!(t.exit_init(), OK, "{}", t.last());
+        let mut sls = Rod::new(RodParams {
+            rate_dependent_viscosity: true,
+            material: Material::StandardLinearSolid,
+            ..RodParams::default()
+        })
+        .unwrap();
+        for k in 0..100 {
+            let u = ramp(f64::from(k) * 1e-3);
+            t.set(BASE, u);
+            sls.set_input(u, 0.0).unwrap();
+            assert_eq!(t.step(1e-3), OK, "{}", t.last());
+            sls.advance(1e-3).unwrap();
+            assert_eq!(
+                t.get(HEAD_ACC).to_bits(),
+                sls.outputs().head_acceleration.to_bits()
+            );
+            assert_eq!(
+                t.stress().map(f64::to_bits),
+                sls.outputs().stress.map(f64::to_bits)
+            );
+        }
+        // The elastic rod has no dashpot: refused at initialization.
+        let mut e = Slave::new(v);
+        assert_eq!(e.set_bool(RATE, true), OK);
+        assert_eq!(e.set_int(MATERIAL, 1), OK);
+        e.init();
+        assert_eq!(e.exit_init(), ERROR);
+        assert!(e.last().contains("needs a dashpot"), "{}", e.last());
     }
 }
 
@@ -1069,9 +1095,9 @@ fn the_resolution_warning_follows_the_smallest_effective_relaxation_time() {
     for v in [V::Two, V::Three] {
         let mut s = Slave::new(v);
         logging_on(&s, v);
-        assert_eq!(s.set_bool(39, true), OK);
-        assert_eq!(s.set(40, 1e-3), OK);
-        assert_eq!(s.set(41, 0.9), OK);
+        assert_eq!(s.set_bool(vr::RATE_DEPENDENT_VISCOSITY, true), OK);
+        assert_eq!(s.set(vr::HALF_VISCOSITY_STRAIN_RATE, 1e-3), OK);
+        assert_eq!(s.set(vr::VISCOSITY_RATE_EXPONENT, 0.9), OK);
         assert_eq!(s.set_int(CELLS, 10), OK);
         s.init();
         assert_eq!(s.exit_init(), OK, "{}", s.last());
@@ -1086,6 +1112,30 @@ fn the_resolution_warning_follows_the_smallest_effective_relaxation_time() {
         assert!(warned.is_some(), "no resolution warning");
         assert!(s.last().contains("rate-dependent dashpot"), "{}", s.last());
         assert!(s.get_bool(vr::RELAXATION_UNRESOLVED));
+        // The same in the standard linear solid's arm, naming the arm.
+        let mut a = Slave::new(v);
+        logging_on(&a, v);
+        assert_eq!(a.set_bool(vr::RATE_DEPENDENT_VISCOSITY, true), OK);
+        assert_eq!(a.set(vr::HALF_VISCOSITY_STRAIN_RATE, 1e-3), OK);
+        assert_eq!(a.set(vr::VISCOSITY_RATE_EXPONENT, 0.9), OK);
+        assert_eq!(a.set_int(CELLS, 10), OK);
+        assert_eq!(a.set_int(MATERIAL, 3), OK);
+        a.init();
+        assert_eq!(a.exit_init(), OK, "{}", a.last());
+        let mut arm_warned = false;
+        for k in 0..100 {
+            a.set(BASE, 10.0 * G * (f64::from(k) * 1e-3 / 0.02).min(1.0));
+            if a.step(1e-3) == WARNING && a.last().contains("relaxation") {
+                arm_warned = true;
+                break;
+            }
+        }
+        assert!(arm_warned, "no resolution warning for the arm");
+        assert!(
+            a.last().contains("arm's rate-dependent dashpot"),
+            "{}",
+            a.last()
+        );
         // The linear dashpot under the same input stays resolved.
         let mut l = Slave::new(v);
         logging_on(&l, v);

@@ -1,5 +1,6 @@
-//! A strain-rate dependent dashpot (the Cross law) in the Maxwell rod: the paper's first
-//! recommendation, "a viscous element in which the viscosity is a function of the strain rate".
+//! A strain-rate dependent dashpot (the Cross law) in the Maxwell rod and in the Maxwell arm of
+//! the standard linear solid: the paper's first recommendation, "a viscous element in which the
+//! viscosity is a function of the strain rate".
 //!
 //! # Law
 //!
@@ -62,7 +63,7 @@
 //! of `Y`, with `|r'| >= |Y| / (eta0 + K)` (as `sigma(r) <= eta0 r`). Then `s' = (Z/2) (u' - d')
 //! - K r'` (no evaluation of the law) and `p' = (u' + d') / 2`.
 //!
-//! [`solve`] takes Newton steps from the node's own rate one step earlier (the particle path,
+//! [`Cross::root`] takes Newton steps from the node's own rate one step earlier (the particle path,
 //! so the start is `O(dt)` away where the solution is smooth), or from 0 when that rate has the
 //! other sign. On a concave increasing function a Newton step from above lands below the root,
 //! and steps from below rise monotonically towards it without passing it; the result is kept at
@@ -73,23 +74,33 @@
 //! `O(dt^2)` in `r'`, which enters the next values as `dx r'`, `O(dt^3)` per step: the scheme
 //! stays second order (a linearly implicit trapezoidal rule; `tests/rod_cross.rs` measures the
 //! order). More steps converge to the root to round-off from any start within a factor of 2 of
-//! it ([`tests`]), at one power per step.
+//! it (the module's tests), at one power per step.
 //!
 //! Value bound: `0 <= K |r'| <= |Y|` (`|r'|` at most the root), so `dx r' = lambda (u' - d')`
 //! with `0 <= lambda <= 1` and, one step later, `u' - dx r' = (1 - lambda) u' + lambda d'`: a
 //! convex combination, growth factor 1, as for the linear laws. The rod's bound covers `u, d` of
 //! both pairs; the rate follows from them (`|r| <= |u - d| / dx`) and `p` from the rate, and
 //! neither reaches a stress but through `K |r| <= |Y|`, so the stresses stay within `Z` times
-//! the bound. A `p` that overflows (an absurd rate) gives `q = 0`: a vanishing viscosity, no
-//! NaN.
+//! the bound. The one-division forms of "Cost" multiply a rate by powers of `1 + p`: the rod
+//! takes its unchecked steps with this law only while the bound keeps `u, d` below `1e100`
+//! (then `|r| / r_h`, `(1 + p)^2` and those products stay far below overflow on every grid the
+//! parameters allow), and checks every step for non-finite values above.
 //!
 //! # Cost
 //!
-//! Per node and internal step: three divisions (`q`, `lambda`, the Newton step) and one power,
-//! a square root for the default exponent 0.5 and the project's `exp` and `ln` otherwise. The
-//! kernel's passes are plain loops without calls, which the compiler vectorizes in the AVX2
-//! variant (the same source compiled with AVX2 enabled: the same bits, tested):
-//! `benches/rod.rs` (`Cross0.5`, `Cross0.8`).
+//! Per node and internal step of the Maxwell rod: one division and one power, a square root for
+//! the default exponent 0.5 and the project's `exp` and `ln` otherwise. With `P = 1 + p` the
+//! law's `q = 1 / P`, `sigma' + K = D / P^2`, `D = eta0 (1 + (1 - n) p) + K P^2`, so the node's
+//! `1 / D` at its grid time gives both its `lambda = K P^2 / D` (which it sends) and its next
+//! Newton step `g / (sigma' + K) = (eta0 h + (K h - a) P) P / D` ([`Cross::send`],
+//! [`Cross::arrive`]: the same step as [`Cross::root`] with one step, rounded otherwise). In
+//! the standard linear solid's arm the node's own rate needs `P^2 / D_0` (with `K_0`) and its
+//! next step `1 / D`, and the acceleration pair's new rate `P'^2 / D'` of the new `p`: three
+//! divisions and one power ([`Arm::factors`], [`Arm::compliance`]); the free head keeps its
+//! own scalar solve ([`Cross::root`]). The kernel's passes are plain loops without calls,
+//! which the compiler vectorizes in the AVX2 variant (the same source compiled with AVX2
+//! enabled: the same bits, tested): `benches/rod.rs` (`Cross0.5`, `Cross0.8`, `SLSCross0.5`,
+//! `SLSCross0.8`, and their ratios to the linear Maxwell rod against issue 17's targets).
 //!
 //! # The acceleration pair
 //!
@@ -120,9 +131,62 @@
 //!
 //! # Relaxation
 //!
-//! The effective relaxation time at a node is `sigma'(r) / E`, smallest at the largest rate: the
-//! rod records the largest `p = (|r| / r_h)^n` reached, and the resolution check uses
-//! `eta0 (1 - n (1 - q)) q / E` there.
+//! The effective relaxation time at a node is `sigma'(r) / E` (in the standard linear solid's
+//! arm `sigma'(r) / (E - E_inf)`), smallest at the largest rate: the rod records the largest
+//! `p = (|r| / r_h)^n` reached, and the resolution check uses `eta0 (1 - n (1 - q)) q / E`
+//! (or `/ (E - E_inf)`) there.
+//!
+//! # The standard linear solid
+//!
+//! With the dashpot in the Maxwell arm (a spring `E_1 = E - E_inf` in series with the dashpot)
+//! and a spring `E_inf` in parallel, `theta = E_inf / E`: the arm's stress is `q = sigma(r)`,
+//! `s = E_inf eps + q` and `q_t = E_1 (eps_t - r)`, so `s_t = E eps_t - E_1 r`, that is
+//! `v_x = s_t / E + (1 - theta) r`. The memory `m = q - (1 - theta) s` has no derivative of `s`:
+//! `m_t = E_1 eps_t - E_1 r - (1 - theta) (E eps_t - E_1 r) = -theta E_1 r` along the particle
+//! path (`theta = 0` is the Maxwell rod, `m = 0`). The trapezoidal rule along the two
+//! characteristics and the particle path to `(i, n + 1)`, with `k_s = (1 - theta) Z dx / 2` and
+//! `h = theta E_1 dt / 2`:
+//!
+//! ```text
+//!   p' + s'/Z + ((1 - theta) dx/2) r' = p[i+1] + s[i+1]/Z - ((1 - theta) dx/2) r[i+1]
+//!   p' - s'/Z - ((1 - theta) dx/2) r' = p[i-1] - s[i-1]/Z + ((1 - theta) dx/2) r[i-1]
+//!   m' = m[i] - h (r[i] + r')
+//! ```
+//!
+//! So a node carries `u = p + s/Z + ((1 - theta) dx/2) r`, `d = p - s/Z - ((1 - theta) dx/2) r`,
+//! its rate `r` and its memory `m`, sends `u - (1 - theta) dx r` left and `d + (1 - theta) dx r`
+//! right, and keeps `mu = m - h r` on its particle path. With `x = u' - d'`,
+//! `s' = (Z/2) x - k_s r'`, and `q' = m' + (1 - theta) s'` closes as
+//!
+//! ```text
+//!   sigma(r') + K r' = Y,   K = h + (1 - theta) k_s,   Y = mu + (1 - theta) (Z / 2) x
+//! ```
+//!
+//! the Maxwell rod's equation with another `K` and `Y` ([`Cross::root`]: the same Newton step,
+//! the same bounds); then `m' = mu - h r'`. The free head has `s' = 0`: `x = (1 - theta) dx r'`
+//! and `q' = m'`, so `sigma(r') + h r' = mu` (`K = h`; the same solve) and
+//! `u' = d' + (1 - theta) dx r'`; the head's `p` is `(u' + d') / 2`. Under a held load the
+//! static state `r = 0`, `m = -(1 - theta) s` is an exact fixed point (`Y = 0`), as for the
+//! linear solid; the total strain is `(s - q) / E_inf = s / E - m / E_inf`.
+//!
+//! The acceleration pair `(a, S)` with the arm's `R = r_t = Q / sigma'(r)`, `Q = q_t`, and the
+//! memory's rate `M = m_t = -theta E_1 R` is the same system, linear in `(a, S, M)` with the
+//! node's `sigma'` from the velocity pair at the same grid time: a node carries `u_a, d_a` as
+//! above (with `R`), `M` and the `p` of its rate; its `R` follows from its own variables,
+//! `(sigma' + K_0) R = M + (1 - theta) (Z/2) (u_a - d_a)`, `K_0 = (1 - theta) k_s = K - h`, it
+//! sends `u_a - (1 - theta) dx R`, `d_a + (1 - theta) dx R`, keeps `mu_a = M - h R`, and the
+//! new node takes `R' = (mu_a + (1 - theta) (Z/2) x_a) / (sigma'(r') + K)` (at the head
+//! `mu_a / (sigma'(r') + h)`) and `M' = mu_a - h R'`: explicit, given the velocity pair's new
+//! rate, and every relation a trapezoidal rule with the exact coefficients at both ends, so the
+//! head acceleration is second order as for the Maxwell rod. The corner correction uses the
+//! linear solid's front at the rate-zero viscosity (exact on the first passage into the rod at
+//! rest).
+//!
+//! Value bound: the nonlinear arm moves `(1 - theta) dx r = lambda (x + 2 m / ((1 - theta) Z))`
+//! with `0 <= lambda <= 1` between the transport variables, which bounds a step's growth only by
+//! a factor 2; no useful bound is derived. So the rod checks every step of this law (the
+//! checked path of `Rod::advance`: the final lattices are scanned for non-finite values once per
+//! communication step, and a non-finite result rolls the step back).
 
 use super::num;
 
@@ -147,7 +211,8 @@ pub(crate) struct Cross {
     pub inv_rate: f64,
     /// `n`.
     pub n: f64,
-    /// `K = Z dx / 2` in Pa s.
+    /// The interior solve's `K` in Pa s: `Z dx / 2` (Maxwell), `h + (1 - theta)^2 Z dx / 2`
+    /// (standard linear solid).
     pub k: f64,
     /// `1 / (eta0 + K)`.
     pub inv_lin: f64,
@@ -159,6 +224,30 @@ pub(crate) struct Cross {
     pub dt: f64,
     pub half_dt: f64,
     pub inv_e: f64,
+    /// The standard linear solid's arm, when the dashpot is in one ([`Arm`]).
+    pub arm: Option<Arm>,
+    /// `1 / (E - E_inf)` (`1 / E` for the Maxwell rod): the relaxation time per viscosity.
+    pub inv_arm: f64,
+}
+
+/// The constants of the rate-dependent dashpot in the Maxwell arm of the standard linear solid
+/// (see "The standard linear solid" in the module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Arm {
+    /// `(1 - theta) dx`: a node sends `u - (1 - theta) dx r`, `d + (1 - theta) dx r`.
+    pub sdx: f64,
+    /// `(1 - theta) Z / 2`: `Y = mu + (1 - theta) (Z / 2) (u' - d')`.
+    pub half_zt: f64,
+    /// `k_s = (1 - theta) Z dx / 2`: `s = (Z / 2) (u - d) - k_s r`.
+    pub ks: f64,
+    /// `h = theta (E - E_inf) dt / 2`: the memory's particle path `m' = m - h (r + r')`.
+    pub h: f64,
+    /// `K_0 = (1 - theta) k_s = K - h`: a node's rate from its own variables.
+    pub k0: f64,
+    /// `1 / (eta0 + h)`: the free head's lower bound (its `K` is `h`).
+    pub head_inv_lin: f64,
+    /// `1 / E_inf`.
+    pub inv_e_inf: f64,
 }
 
 impl Cross {
@@ -184,6 +273,49 @@ impl Cross {
             dt,
             half_dt: 0.5 * dt,
             inv_e: 1.0 / youngs_modulus,
+            arm: None,
+            inv_arm: 1.0 / youngs_modulus,
+        }
+    }
+
+    /// The law in the Maxwell arm of a standard linear solid with the equilibrium modulus
+    /// `E_inf` (see the module docs).
+    pub fn sls(
+        impedance: f64,
+        youngs_modulus: f64,
+        equilibrium_modulus: f64,
+        viscosity: f64,
+        (half_rate, exponent): (f64, f64),
+        dx: f64,
+    ) -> Cross {
+        let base = Cross::new(
+            impedance,
+            youngs_modulus,
+            viscosity,
+            half_rate,
+            exponent,
+            dx,
+        );
+        let theta = equilibrium_modulus / youngs_modulus;
+        let one_minus = 1.0 - theta;
+        let ks = one_minus * base.k;
+        let h = 0.5 * theta * (youngs_modulus - equilibrium_modulus) * base.dt;
+        let k0 = one_minus * ks;
+        let k = h + k0;
+        Cross {
+            k,
+            inv_lin: 1.0 / (viscosity + k),
+            arm: Some(Arm {
+                sdx: one_minus * dx,
+                half_zt: one_minus * base.half_z,
+                ks,
+                h,
+                k0,
+                head_inv_lin: 1.0 / (viscosity + h),
+                inv_e_inf: 1.0 / equilibrium_modulus,
+            }),
+            inv_arm: 1.0 / (youngs_modulus - equilibrium_modulus),
+            ..base
         }
     }
 
@@ -240,9 +372,56 @@ impl Cross {
         self.stress(u, d, r) * self.inv_e + f + self.half_dt * r
     }
 
+    /// What a node of the Maxwell rod with the `p` of its rate needs in one step, with one
+    /// division: `(lambda, 1 / D)`, `D = eta0 (1 + (1 - n) p) + K (1 + p)^2`, so that
+    /// `sigma' + K = D / (1 + p)^2` and `lambda = K / (sigma' + K) = K (1 + p)^2 / D` (see "Cost"
+    /// in the module docs).
+    #[inline(always)]
+    pub fn send(&self, p: f64) -> (f64, f64) {
+        let onep = 1.0 + p;
+        let sq = onep * onep;
+        let inv = 1.0 / (self.eta0 * (1.0 + (1.0 - self.n) * p) + self.k * sq);
+        (self.k * sq * inv, inv)
+    }
+
+    /// The Maxwell rod's new rate `r'` and its `p` at a node with `u' - d' = x`: one Newton step
+    /// from the node's old rate `r0` with its `p0` and the `1 / D` of [`Cross::send`], written
+    /// with that one division (`g / (sigma' + K) = (eta0 h + (K h - a) (1 + p)) (1 + p) / D`);
+    /// from the lower bound `a / (eta0 + K)` (the step from 0) when `r0` has the other sign.
+    #[inline(always)]
+    pub fn arrive<const SQRT: bool>(&self, x: f64, r0: f64, p0: f64, inv: f64) -> (f64, f64) {
+        self.arrive_y::<SQRT>(self.half_z * x, (self.k, self.inv_lin), r0, p0, inv)
+    }
+
+    /// [`Cross::arrive`] for `sigma(r') + K r' = y` with `lin = (K, 1 / (eta0 + K))` and the
+    /// `1 / D` of that `K`.
+    #[inline(always)]
+    pub fn arrive_y<const SQRT: bool>(
+        &self,
+        y: f64,
+        (k, inv_lin): (f64, f64),
+        r0: f64,
+        p0: f64,
+        inv: f64,
+    ) -> (f64, f64) {
+        let a = y.abs();
+        let lower = a * inv_lin;
+        let h = r0.abs();
+        let onep = 1.0 + p0;
+        let next = h - (self.eta0 * h + (k * h - a) * onep) * onep * inv;
+        let same = r0 * y > 0.0;
+        let h = if same && next > lower { next } else { lower };
+        let p = if SQRT {
+            (h * self.inv_rate).sqrt()
+        } else {
+            self.power(h)
+        };
+        (h.copysign(y), p)
+    }
+
     /// The new rate `r'` and its `p` of a node with `u' - d' = x`, by `STEPS` Newton steps from
     /// the node's old rate `r0` with its `q0` (see the module docs).
-    #[inline(always)]
+    #[cfg(test)]
     pub fn solve<const STEPS: usize>(&self, x: f64, r0: f64, q0: f64) -> (f64, f64) {
         self.solve_with::<STEPS, false>(x, r0, q0)
     }
@@ -250,23 +429,35 @@ impl Cross {
     /// [`Cross::solve`], with the power a square root when `SQRT` (for `n = 1/2`, where
     /// [`num::pow`] gives the same bits): code without calls or branches, which the compiler
     /// can vectorize.
-    #[inline(always)]
+    #[cfg(test)]
     pub fn solve_with<const STEPS: usize, const SQRT: bool>(
         &self,
         x: f64,
         r0: f64,
         q0: f64,
     ) -> (f64, f64) {
-        let y = self.half_z * x;
+        self.root::<STEPS, SQRT>(self.half_z * x, (self.k, self.inv_lin), r0, q0)
+    }
+
+    /// The rate `r'` with `sigma(r') + K r' = y` and its `p`, by `STEPS` Newton steps from the
+    /// old rate `r0` with its `q0`; `lin = (K, 1 / (eta0 + K))`.
+    #[inline(always)]
+    pub fn root<const STEPS: usize, const SQRT: bool>(
+        &self,
+        y: f64,
+        (k, inv_lin): (f64, f64),
+        r0: f64,
+        q0: f64,
+    ) -> (f64, f64) {
         let a = y.abs();
-        let lower = a * self.inv_lin;
+        let lower = a * inv_lin;
         // The start in magnitudes: the old rate if it has the sign of y, else 0 (q = 1).
         let same = r0 * y > 0.0;
         let (mut h, mut q) = if same { (r0.abs(), q0) } else { (0.0, 1.0) };
         let mut p = 0.0;
         for step in 0..STEPS {
-            let g = self.stress_of(h, q) + self.k * h - a;
-            let next = h - g / (self.slope(q) + self.k);
+            let g = self.stress_of(h, q) + k * h - a;
+            let next = h - g / (self.slope(q) + k);
             h = if next > lower { next } else { lower };
             p = if SQRT {
                 (h * self.inv_rate).sqrt()
@@ -278,6 +469,57 @@ impl Cross {
             }
         }
         (h.copysign(y), p)
+    }
+}
+
+impl Arm {
+    /// The stress of a node of the velocity pair from its `(u, d)` and rate `r`.
+    #[inline(always)]
+    pub fn stress(&self, x: &Cross, u: f64, d: f64, r: f64) -> f64 {
+        x.half_z * (u - d) - self.ks * r
+    }
+
+    /// The total strain `(theta s - m) / E_inf = s / E - m / E_inf` of a node of the velocity
+    /// pair with the memory `m`.
+    #[inline(always)]
+    pub fn strain(&self, x: &Cross, u: f64, d: f64, r: f64, m: f64) -> f64 {
+        self.stress(x, u, d, r) * x.inv_e - m * self.inv_e_inf
+    }
+
+    /// What a node with the `p` of its rate needs in one step: `(P^2 / D_0, 1 / D)` with
+    /// `P = 1 + p`, `D_0 = eta0 (1 + (1 - n) p) + K_0 P^2` and `D` the same with `K`, so that
+    /// `1 / (sigma' + K_0) = P^2 / D_0` and `1 / D` serves the node's next Newton step
+    /// ([`Cross::arrive_y`]): two divisions.
+    #[inline(always)]
+    pub fn factors(&self, x: &Cross, p: f64) -> (f64, f64) {
+        let onep = 1.0 + p;
+        let sq = onep * onep;
+        let base = x.eta0 * (1.0 + (1.0 - x.n) * p);
+        (sq / (base + self.k0 * sq), 1.0 / (base + x.k * sq))
+    }
+
+    /// `1 / (sigma' + K) = P^2 / D` of the `p` of a node's new rate: one division.
+    #[inline(always)]
+    pub fn compliance(&self, x: &Cross, p: f64) -> f64 {
+        let onep = 1.0 + p;
+        let sq = onep * onep;
+        sq / (x.eta0 * (1.0 + (1.0 - x.n) * p) + x.k * sq)
+    }
+
+    /// A node's rate `R` of the acceleration pair from its `(u_a, d_a)`, memory `M` and the
+    /// `P^2 / D_0` of its `p` ([`Arm::factors`]): `(sigma' + K_0) R = M + (1 - theta) (Z / 2)
+    /// (u_a - d_a)`.
+    #[inline(always)]
+    pub fn rate(&self, u: f64, d: f64, m: f64, f0: f64) -> f64 {
+        (m + self.half_zt * (u - d)) * f0
+    }
+
+    /// The stress rate `S = (Z / 2) (u_a - d_a) - k_s R` of a node of the acceleration pair with
+    /// the `p` of its rate.
+    #[inline(always)]
+    pub fn stress_rate(&self, x: &Cross, u: f64, d: f64, m: f64, p: f64) -> f64 {
+        let (f0, _) = self.factors(x, p);
+        x.half_z * (u - d) - self.ks * self.rate(u, d, m, f0)
     }
 }
 
@@ -380,6 +622,45 @@ mod tests {
             }
         }
         assert_eq!(c.solve::<1>(0.0, 3.0, 0.5).0, 0.0);
+    }
+
+    #[test]
+    fn the_one_division_step_is_the_newton_step() {
+        // `send` and `arrive` against one step of `solve`, over the exponent range, grids,
+        // half rates, stresses and starts: the same step, rounded otherwise.
+        let mut worst: f64 = 0.0;
+        for n in [EXPONENT_MIN, 0.5, 0.8, EXPONENT_MAX] {
+            for cells in [10.0, 100.0, 1e4] {
+                for half_rate in [1e-3, 1.0, 1e6] {
+                    let c = law(cells, half_rate, n);
+                    for j in 0..=30 {
+                        let y = 10f64.powf(-6.0 + 0.5 * f64::from(j));
+                        let (root, _) = c.solve::<60>(y / c.half_z, 0.0, 1.0);
+                        for start in [0.5 * root, 0.9 * root, 2.0 * root, -root] {
+                            let p0 = c.power(start);
+                            let (want, _) = c.solve::<1>(y / c.half_z, start, Cross::share(p0));
+                            let (_, inv) = c.send(p0);
+                            let (got, p) = c.arrive::<false>(y / c.half_z, start, p0, inv);
+                            let rel = ((got - want) / want).abs();
+                            worst = worst.max(rel);
+                            assert!(rel < 1e-12, "n {n} N {cells} y {y} start {start}: {rel}");
+                            assert_eq!(p, c.power(got));
+                        }
+                    }
+                }
+            }
+        }
+        println!("one-division step against the Newton step: {worst:.1e} relative");
+        // lambda = dx / (2 sigma' / Z + dx).
+        let c = law(100.0, 1.0, 0.8);
+        for p in [0.0, 0.3, 10.0, 1e6] {
+            let (lambda, _) = c.send(p);
+            let want = c.lambda(Cross::share(p));
+            assert!(
+                ((lambda - want) / want).abs() < 1e-14,
+                "p {p}: {lambda} vs {want}"
+            );
+        }
     }
 
     #[test]
