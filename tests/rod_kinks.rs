@@ -57,6 +57,10 @@ fn maxwell_head_is_within_1e_5_of_the_plateau_at_every_communication_point() {
         maxwell_head_acceleration(&g, rho, e, mu, l, t)
     });
     assert!(between > 100, "only {between} points between grid times");
+    println!(
+        "Maxwell head at communication points: {:.2e} of the plateau",
+        err / a
+    );
     assert!(err <= 1e-5 * a, "head error {:e} of the plateau", err / a);
 }
 
