@@ -52,6 +52,42 @@ def first_reaching(rows, target):
     return None
 
 
+# The Maxwell rod's AVX2 ns per cell update before the materials change (issue 12), from the
+# full run of docs/benchmarks.md at commit b163696 (another run: a reference, not a ratio of
+# this one).
+MAXWELL_BEFORE_NS = {100: 0.714, 1000: 0.548}
+
+
+def material_targets(results):
+    """Issue 12's rows: each rod against its plain C loop and the standard linear solid against
+    the Maxwell rod (same run), the Maxwell rod against its figure before the change."""
+    out = []
+    ref = results.get("reference_loops", [])
+    for cells in (100, 1000):
+        rows = {r["material"]: r for r in ref if r["cells"] == cells}
+        for m in ("Maxwell", "SLS"):
+            if m in rows:
+                r = rows[m]["rod"] / rows[m]["c_loop"]
+                out.append((f"{m} rod no slower than its plain C loop, N = {cells}",
+                            f"{rows[m]['rod']:.2f} ns vs {rows[m]['c_loop']:.2f} ns: {r:.2f} x "
+                            "(same run)", _met(r <= 1.0)))
+        sls, now = core_ns_per_cell(results, cells, "SLS"), core_ns_per_cell(results, cells)
+        if sls is not None and now is not None:
+            r = sls / now
+            meas = f"{sls:.2f} ns vs {now:.2f} ns: {r:.2f} x (same run, the first table)"
+            if "Maxwell" in rows and "SLS" in rows:
+                ratio = rows["SLS"]["rod"] / rows["Maxwell"]["rod"]
+                meas += f"; in the reference loops' table {ratio:.2f} x"
+            out.append((f"standard linear solid <= 1.6 x the Maxwell rod per cell update, N = "
+                        f"{cells}", meas, _met(r <= 1.6)))
+        if now is not None:
+            was = MAXWELL_BEFORE_NS[cells]
+            out.append((f"Maxwell rod no slower than before the materials change, N = {cells}",
+                        f"{now:.3f} ns vs {was:.3f} ns (commit b163696's run; runs here differ "
+                        f"by some 10 %): {now / was:.2f} x", _met(now <= was)))
+    return out
+
+
 def headline(results):
     """(target, measured, verdict) rows."""
     out = []
@@ -148,6 +184,7 @@ def headline(results):
                             f"run {_fmt_s(largest)}{bt}); ours N = {o['cells']}: "
                             f"{_fmt_s(o['cpu_seconds'])}: > {r:.0f} x{via}",
                             _met(r >= 100) + " (lower bound)"))
+    out += material_targets(results)
     for cells in (100, 1000):
         base = core_ns_per_cell(results, cells)
         for law, target in (("Cross0.5", 3), ("Cross0.8", 10), ("SLSCross0.5", 3),
