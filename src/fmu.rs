@@ -33,8 +33,8 @@ pub const STEP_BUDGET_CELL_UPDATES: f64 = 1e8;
 /// Version of the byte layout of [`SpineModel::encode_state`] (4: the standard linear solid, its
 /// modulus and memory fields, the head mass, the preload, the validity limits, and the materials
 /// numbered as in the enumeration; 5: the rate-dependent viscosity's parameters and its largest
-/// rate).
-const STATE_VERSION: u8 = 5;
+/// rate; 6: the input jumps' fronts).
+const STATE_VERSION: u8 = 6;
 
 /// Checks a cross-section area alone.
 fn check_area(area: f64) -> Result<(), String> {

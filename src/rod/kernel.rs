@@ -394,6 +394,10 @@ pub(crate) trait AccelerationHooks {
     fn base_a(&self, k: u64) -> f64;
     /// The head acceleration after internal step `k`.
     fn head(&mut self, k: u64, a: f64);
+    /// Internal step `k` has written `new` (the boundaries closed): the rod's corrections of
+    /// it (the input jumps' fronts, `super::front`), before the head is read.
+    #[inline(always)]
+    fn amend(&mut self, _new: &mut Pair) {}
 }
 
 /// What the velocity pair's internal steps need from the rod and give back to it.
@@ -492,6 +496,7 @@ fn accelerate_impl<const V: u8>(
             none,
         );
         close_head(c, None, head, old, new, 0.0);
+        hooks.amend(new);
         hooks.head(k, head.p(new.u[n], new.d[n]));
         (from, to) = order.after(from, to);
     }
@@ -581,6 +586,7 @@ fn accelerate_memory<const V: u8>(
         let (old, new) = two(pairs, from, to);
         memory_sweep::<false, false, V>(c.e, m, old, new, hooks.base_a(k), 0.0);
         close_head(c, Some(m), head, old, new, 0.0);
+        hooks.amend(new);
         hooks.head(k, head.p(new.u[n], new.d[n]));
         (from, to) = order.after(from, to);
     }

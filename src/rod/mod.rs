@@ -71,6 +71,7 @@
 //! gets near does the step check the lattices (and roll back if they are not finite).
 
 mod closure;
+mod front;
 mod kernel;
 mod law;
 mod params;
@@ -229,6 +230,12 @@ impl Grid {
         } else {
             dv + self.gravity_dt
         }
+    }
+
+    /// No fronts, for this grid's law and head.
+    fn fronts(&self, p: &RodParams) -> front::Fronts {
+        let z = p.density * p.wave_speed();
+        front::Fronts::new(&self.coeffs, self.head, p.cells.into(), self.dt, z)
     }
 
     fn grid_time(&self, step: u64) -> f64 {
@@ -558,6 +565,8 @@ pub struct Rod {
     vel: RefCell<Velocity>,
     /// Recent corners of the input, for the kink correction of the head acceleration.
     kinks: Corners,
+    /// The input jumps' fronts, carried analytically (see `front`).
+    fronts: front::Fronts,
     /// Head acceleration and its rate at the communication time (with the kink correction).
     head: (f64, f64),
     /// Fraction of a grid step from the committed grid time to the communication time.
@@ -686,6 +695,7 @@ impl Rod {
             st: Scalars::REST,
             vel: RefCell::new(Velocity::new(grid.nodes, memory, viscous)),
             kinks: Corners::new(),
+            fronts: grid.fronts(&params),
             head: (0.0, 0.0),
             theta: 0.0,
             prov_dv: 0.0,
@@ -777,6 +787,9 @@ impl Rod {
         self.params.viscosity = viscosity;
         let old = self.grid.coeffs;
         self.grid = Grid::new(&self.params);
+        let z = self.params.density * self.params.wave_speed();
+        self.fronts
+            .retune(&self.grid.coeffs, self.grid.head, self.grid.dt, z);
         if self.grid.coeffs != old {
             // The node variables depend on the coefficients; the physical state does not.
             let vel = self.vel.get_mut();
@@ -800,12 +813,19 @@ impl Rod {
         self.kernel
     }
 
+    /// Whether input jumps from now on are carried at second order (on by default; off gives
+    /// the plain scheme, first order after a jump, for benchmarks and tests that compare).
+    pub fn set_jump_fronts(&mut self, on: bool) {
+        self.fronts.wanted = on;
+    }
+
     /// Back to rest at `t = 0`, input 0, peaks cleared.
     pub fn reset(&mut self) {
         self.acc[self.cur].fill_rest();
         self.vel.get_mut().reset();
         self.st = Scalars::REST;
         self.kinks.clear();
+        self.fronts.clear();
         self.preload();
         self.update_outputs();
     }
@@ -851,6 +871,8 @@ impl Rod {
         }
         let (_, theta) = self.position(self.st.time);
         self.record_kink(theta, value, derivative);
+        let jump = value - self.st.seg.input_at(self.st.time);
+        self.fronts.launch(self.st.step, theta, jump);
         // A segment that starts on a grid time starts exactly there, so that steps that are
         // multiples of dt give bit-identical grid values whatever their lengths.
         let (t0, dv0) = if theta == 0.0 {
@@ -884,6 +906,7 @@ impl Rod {
             st: self.st,
             outputs: (self.head, self.theta, self.prov_dv),
             vel: None,
+            fronts: self.fronts.active().then_some(self.fronts),
         };
         let steps = last.saturating_sub(self.st.step);
         let mut deferred = false;
@@ -948,7 +971,13 @@ impl Rod {
         let per_step = c.growth * self.grid.head.growth(c.r);
         let growth = per_step.powi(i32::try_from(last - st.step).unwrap_or(i32::MAX));
         let inject = 0.5 * c.inject;
-        st.bound = (st.bound + n * (2.0 + dt) * g * inject + seg.dv0.abs()) * growth * rounding;
+        let fronts = if self.fronts.active() {
+            self.fronts.injection()
+        } else {
+            0.0
+        };
+        st.bound =
+            (st.bound + n * ((2.0 + dt) * g * inject + fronts) + seg.dv0.abs()) * growth * rounding;
         // The compression adds dt (v(0) - v(L)) per step, |v(0) - v(L)| <= bound.
         st.bound_compression = (st.bound_compression + n * dt * st.bound) * rounding;
         st.bound * (1.0 + self.grid.coeffs.beta) <= LIMIT && st.bound_compression <= LIMIT
@@ -963,6 +992,7 @@ impl Rod {
             grid: self.grid,
             s0: self.st.step,
             peak: (self.st.peak_head, self.st.peak_head_time),
+            fronts: self.fronts.active().then_some(&mut self.fronts),
         };
         kernel::accelerate(
             self.kernel,
@@ -998,6 +1028,7 @@ impl Rod {
             grid,
             s0: self.st.step,
             peak: (self.st.peak_head, self.st.peak_head_time),
+            fronts: None,
         };
         let mut vh = VelHooks {
             seg,
@@ -1077,6 +1108,9 @@ impl Rod {
         if let Some((cur, st)) = saved.vel {
             let vel = self.vel.get_mut();
             (vel.cur, vel.st) = (cur, st);
+        }
+        if let Some(fronts) = saved.fronts {
+            self.fronts = fronts;
         }
         self.lazy = OnceCell::new();
         // The failed step moved the corners' cached arrivals on to its grid time: back to the
@@ -1444,7 +1478,10 @@ impl Rod {
         let (kink, kink_rate) = self.kink_correction(theta);
         let lat = &self.acc[self.cur];
         let grid = self.grid.head.p(lat.u[n], lat.d[n]);
-        let prov = self.next_head(lat, 0.0).0;
+        let mut prov = self.next_head(lat, 0.0).0;
+        if self.fronts.active() {
+            prov += self.fronts.head_correction();
+        }
         let value = if theta == 0.0 {
             grid
         } else {
@@ -1537,19 +1574,22 @@ struct Saved {
     st: Scalars,
     outputs: ((f64, f64), f64, f64),
     vel: Option<(usize, VelScalars)>,
+    fronts: Option<front::Fronts>,
 }
 
 /// The rod's side of the acceleration pair's internal steps.
-struct AccHooks {
+struct AccHooks<'a> {
     seg: Segment,
     grid: Grid,
     /// Grid steps committed at the start.
     s0: u64,
     /// The head acceleration's peak and its time.
     peak: (f64, f64),
+    /// The input jumps' fronts, when there are any.
+    fronts: Option<&'a mut front::Fronts>,
 }
 
-impl kernel::AccelerationHooks for AccHooks {
+impl kernel::AccelerationHooks for AccHooks<'_> {
     fn base_a(&self, k: u64) -> f64 {
         self.seg.input_at(self.grid.grid_time(self.s0 + k + 1))
     }
@@ -1557,6 +1597,13 @@ impl kernel::AccelerationHooks for AccHooks {
     fn head(&mut self, k: u64, a: f64) {
         if a > self.peak.0 {
             self.peak = (a, self.grid.grid_time(self.s0 + k + 1));
+        }
+    }
+
+    #[inline(always)]
+    fn amend(&mut self, new: &mut Pair) {
+        if let Some(fronts) = self.fronts.as_deref_mut() {
+            fronts.step(new);
         }
     }
 }

@@ -5,12 +5,14 @@
 //! rates; then the nodal arrays (the kernel's node variables `u, d` and, for the laws with a
 //! memory, `w`, of the acceleration pair and then of the velocity pair, caught up, so that a
 //! restored state continues bit for bit); then the remembered input corners in order of
-//! arrival (a count, then `t`, jump, slope, next arrival and its count `j` each). The caller
+//! arrival (a count, then `t`, jump, slope, next arrival and its count `j` each). The fixed part
+//! ends with the tracked fronts of the input jumps (`front`). The caller
 //! (the FMU instance) adds a version and a checksum around it; here every read is
 //! bounds-checked and every decoded value is validated before anything is changed (the
 //! parameters as on a set, finiteness, the lattices below the value bound's limit), so a
 //! truncated, foreign or edited byte string leaves the rod untouched.
 
+use super::front::{Front, FRONTS};
 use super::kernel::Pair;
 use super::{
     Corners, Grid, Kink, Material, Outputs, Rod, RodParams, Scalars, Segment, VelScalars, KINKS,
@@ -109,6 +111,49 @@ impl Field for Outputs {
     }
 }
 
+/// The tracked fronts of the input jumps (`front`): a count, then [`FRONTS`] records of the
+/// launch step, its fraction, the jump, the current amplitude, leg and step in the leg (the
+/// unused ones zero), so that the part has one size.
+#[derive(Clone, Copy, Debug)]
+struct FrontRecords {
+    len: u64,
+    list: [Front; FRONTS],
+}
+
+impl Field for FrontRecords {
+    const BYTES: usize = 8 + 48 * FRONTS;
+    fn put(&self, out: &mut Vec<u8>) {
+        self.len.put(out);
+        for f in &self.list {
+            for x in [f.m, f.leg, f.j] {
+                x.put(out);
+            }
+            for x in [f.f, f.jump, f.amp] {
+                x.put(out);
+            }
+        }
+    }
+    fn get(r: &mut Reader<'_>) -> Result<FrontRecords, StateError> {
+        let mut fr = FrontRecords {
+            len: r.u64()?,
+            list: [Front::default(); FRONTS],
+        };
+        for f in fr.list.iter_mut() {
+            (f.m, f.leg, f.j) = (r.u64()?, r.u64()?, r.u64()?);
+            (f.f, f.jump, f.amp) = (r.f64()?, r.f64()?, r.f64()?);
+        }
+        Ok(fr)
+    }
+}
+
+impl Numbers for FrontRecords {
+    fn collect(&self, all: &mut Vec<f64>) {
+        for f in &self.list {
+            all.extend([f.f, f.jump, f.amp]);
+        }
+    }
+}
+
 /// Declares the fixed part of the layout: the struct, its size, its encoder and its decoder,
 /// from one list of named fields in the order of the bytes.
 macro_rules! layout {
@@ -203,6 +248,7 @@ layout! {
         peak_rate_power: f64,
         outputs: Outputs,
         rates: Outputs,
+        fronts: FrontRecords,
     }
 }
 
@@ -297,6 +343,10 @@ impl Rod {
             peak_rate_power: v.peak_rate_power,
             outputs,
             rates,
+            fronts: FrontRecords {
+                len: self.fronts.len as u64,
+                list: self.fronts.list,
+            },
         };
         let (acc, lat) = (&self.acc[self.cur], &vel.lats[vel.cur]);
         out.reserve(Fixed::BYTES + 8 * 7 * self.grid.nodes + 8 + CORNER_BYTES * KINKS);
@@ -363,10 +413,23 @@ impl Rod {
         }
         let _count = r.u64()?;
         let corners = read_corners(&mut r, kinks, &params)?;
+
         if !(f.numbers().iter().all(|x| x.is_finite()) && acc.is_finite() && lat.is_finite()) {
             return Err(StateError("rod state holds non-finite numbers".into()));
         }
         let grid = Grid::new(&params);
+        let mut fronts = grid.fronts(&params);
+        fronts.wanted = self.fronts.wanted;
+        let count = usize::try_from(f.fronts.len).unwrap_or(usize::MAX);
+        if !(count <= FRONTS
+            && f.fronts.list[..count]
+                .iter()
+                .all(|x| x.m <= f.step && fronts.restore(*x)))
+        {
+            return Err(StateError(
+                "rod state holds input-jump fronts that do not fit its grid".into(),
+            ));
+        }
         let bound = acc.max_abs().max(lat.max_abs()).max(f.base_v.abs());
         if !(bound * (1.0 + grid.coeffs.beta) <= LIMIT && f.compression.abs() <= LIMIT) {
             return Err(StateError(format!(
@@ -379,6 +442,7 @@ impl Rod {
                 f.time, f.step
             )));
         }
+        self.fronts = fronts;
         self.install(f, params, grid, (acc, lat), corners);
         Ok(())
     }
