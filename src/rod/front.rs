@@ -62,12 +62,18 @@
 //!
 //! # Bounds
 //!
-//! At most [`FRONTS`] fronts are tracked: a new jump replaces the smallest tracked front when it
-//! is larger, else it is left to the plain scheme (first order, as without this module). A front
-//! whose amplitude has decayed below `exp(-39.1)` (1e-17) of its jump is dropped: its
-//! corrections no longer change any value. The work is a few operations per front and internal
-//! step, none per node. The rate-dependent (Cross-law) dashpot is nonlinear and is left out,
-//! and the elastic rod (`alpha = 0`) needs nothing: it is exact.
+//! A front is tracked while its amplitude is at least 1/16 of the amplitudes of all the fronts
+//! alive (tracked or not) together, and at most [`FRONTS`] are tracked (a new jump replaces the
+//! smallest when it is larger): an isolated jump, a step or a pulse, always is, while a
+//! staircase of many small jumps (a held input changed at every communication point, as every
+//! FMI 3.0 host feeds) is left to the plain scheme after its first few steps, at no cost. The
+//! plain scheme errs by about `alpha dt |[a]|` per front, so what is left out changes the error
+//! by a small fraction. The untracked fronts are kept as one sum of amplitudes (they decay at
+//! the same rate); a tracked front that falls below its share joins it. A front whose amplitude
+//! has decayed below `exp(-39.1)` (1e-17) of its jump is dropped: its corrections no longer
+//! change any value. The work is a few operations per tracked front and internal step, none
+//! per node. The rate-dependent (Cross-law) dashpot is nonlinear and is left out, and the
+//! elastic rod (`alpha = 0`) needs nothing: it is exact.
 
 use super::closure::Head;
 use super::kernel::Pair;
@@ -79,7 +85,7 @@ pub(crate) const FRONTS: usize = 16;
 /// A front is dropped once its amplitude is below `exp(-FORGET)` of its jump.
 const FORGET: f64 = 39.1;
 
-/// One tracked front: where and how it was launched, its weights, and its phase.
+/// One tracked front: where and how it was launched, and its weights.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct Front {
     /// Grid step at or before the jump, and the jump's fraction of the step after it.
@@ -87,12 +93,18 @@ pub(crate) struct Front {
     pub f: f64,
     /// The input's jump.
     pub jump: f64,
-    /// The signed `[a]` of the current leg at the committed grid time (0: dropped).
-    pub amp: f64,
-    /// The current leg (even: upward) and the steps taken in it (`< N`).
-    pub leg: u64,
-    pub j: u64,
     w: Weights,
+}
+
+/// Where the tracked fronts are, at the committed grid time: what an internal step changes,
+/// kept apart so that a step that fails restores it by a copy.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Phase {
+    /// The signed `[a]` of each front's current leg (0: dropped).
+    pub amp: [f64; FRONTS],
+    /// The current leg (even: upward) and the steps taken in it (`< N`).
+    pub leg: [u64; FRONTS],
+    pub j: [u64; FRONTS],
 }
 
 /// Per-front factors of the amplitude at the start of a step.
@@ -112,6 +124,7 @@ struct Weights {
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Law {
     cells: u64,
+    dt: f64,
     alpha_dt: f64,
     /// `exp(-alpha dt)`.
     decay: f64,
@@ -131,45 +144,62 @@ struct Law {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Fronts {
     pub list: [Front; FRONTS],
+    pub phase: Phase,
     pub len: usize,
     law: Law,
     /// Whether jumps are tracked (the law has decaying fronts, and the switch is on).
     pub on: bool,
     /// The switch (benchmarks and tests compare against the plain scheme).
     pub wanted: bool,
+    /// An upper bound of the sum of the tracked amplitudes.
+    total: f64,
+    /// The untracked fronts: the sum of their `|[a]|` at the time `untracked.1`.
+    pub untracked: (f64, f64),
 }
 
 impl Fronts {
     /// No fronts, for the law `c` on a grid of `cells` cells and step `dt`, impedance `z`.
     pub fn new(c: &Coeffs, head: Head, cells: u64, dt: f64, z: f64) -> Fronts {
-        let mut fr = Fronts {
+        let law = Law::new(c, head, cells, dt, z);
+        Fronts {
             list: [Front::default(); FRONTS],
+            phase: Phase {
+                amp: [0.0; FRONTS],
+                leg: [0; FRONTS],
+                j: [0; FRONTS],
+            },
             len: 0,
-            law: Law::new(c, head, cells, dt, z),
-            on: false,
+            law,
+            on: law.alpha_dt > 0.0 && c.cross.is_none(),
             wanted: true,
-        };
-        fr.on = fr.law.alpha_dt > 0.0 && c.cross.is_none();
-        fr
+            total: 0.0,
+            untracked: (0.0, 0.0),
+        }
     }
 
     pub fn clear(&mut self) {
         self.len = 0;
+        self.total = 0.0;
+        self.untracked = (0.0, 0.0);
     }
 
     /// The same fronts under new coefficients (a changed viscosity): the amplitudes decay at
     /// the new rate from now on.
     pub fn retune(&mut self, c: &Coeffs, head: Head, dt: f64, z: f64) {
-        let wanted = self.wanted;
-        let list = self.list;
-        let len = self.len;
-        *self = Fronts::new(c, head, self.law.cells, dt, z);
-        self.wanted = wanted;
-        self.len = len;
-        for (k, f) in list.iter().enumerate().take(len) {
+        let old = *self;
+        *self = Fronts::new(c, head, old.law.cells, dt, z);
+        (
+            self.wanted,
+            self.len,
+            self.phase,
+            self.total,
+            self.untracked,
+        ) = (old.wanted, old.len, old.phase, old.total, old.untracked);
+        for k in 0..old.len {
+            let f = old.list[k];
             self.list[k] = Front {
                 w: self.law.weights(f.f, f.jump),
-                ..*f
+                ..f
             };
         }
     }
@@ -180,60 +210,98 @@ impl Fronts {
         self.len > 0
     }
 
-    /// Tracks a jump `jump` of the input at `(m + f) dt`: merged with a front launched at the
-    /// same time, else in a free slot, else in place of the smallest front if it is larger.
-    pub fn launch(&mut self, m: u64, f: f64, jump: f64) {
+    /// Tracks a jump `jump` of the input at `(m + f) dt`, the time `t`: merged with a front
+    /// launched at the same time, else if it matters (see [`Fronts::matters`]).
+    pub fn launch(&mut self, m: u64, f: f64, t: f64, jump: f64) {
         if !(self.on && self.wanted) || jump == 0.0 || !jump.is_finite() {
             return;
         }
         let f = f.clamp(0.0, 1.0 - f64::EPSILON);
-        if let Some(same) = self.list[..self.len]
-            .iter_mut()
-            .find(|x| x.m == m && x.f == f && x.leg == 0 && x.j == 0)
+        let lift = (self.law.alpha_dt * f).exp();
+        let fresh = |k: usize| self.phase.leg[k] == 0 && self.phase.j[k] == 0;
+        if let Some(k) =
+            (0..self.len).find(|&k| self.list[k].m == m && self.list[k].f == f && fresh(k))
         {
             // A second change at the same instant (no step between): one jump.
-            same.jump += jump;
-            same.amp = same.jump * (self.law.alpha_dt * f).exp();
-            same.w = self.law.weights(f, same.jump);
+            let jump = self.list[k].jump + jump;
+            let w = self.law.weights(f, jump);
+            self.set(k, Front { m, f, jump, w }, jump * lift);
             return;
         }
-        self.compact();
         let front = Front {
             m,
             f,
             jump,
-            amp: jump * (self.law.alpha_dt * f).exp(),
-            leg: 0,
-            j: 0,
             w: self.law.weights(f, jump),
         };
-        if self.len < FRONTS {
-            self.list[self.len] = front;
-            self.len += 1;
+        let amp = jump * lift;
+        let untracked = self.untracked_at(t);
+        // All the fronts alive, this one included.
+        let all = untracked + self.total_now() + amp.abs();
+        let mut dropped = 0.0;
+        for k in 0..self.len {
+            let a = self.phase.amp[k].abs();
+            if a != 0.0 && !matters(a, all) {
+                self.phase.amp[k] = 0.0;
+                dropped += a;
+            }
+        }
+        self.compact();
+        if !matters(amp.abs(), all) {
+            self.untracked = (untracked + dropped + jump.abs(), t);
             return;
         }
-        let (k, smallest) = self
-            .list
-            .iter()
-            .enumerate()
-            .fold((0, f64::INFINITY), |b, (k, x)| {
-                if x.amp.abs() < b.1 {
-                    (k, x.amp.abs())
-                } else {
-                    b
-                }
-            });
-        if front.amp.abs() > smallest {
-            self.list[k] = front;
+        if self.len < FRONTS {
+            self.len += 1;
+            self.set(self.len - 1, front, amp);
+        } else {
+            let amps = &self.phase.amp;
+            let k = (1..FRONTS).fold(0, |b, k| if amps[k].abs() < amps[b].abs() { k } else { b });
+            if amp.abs() > amps[k].abs() {
+                dropped += amps[k].abs();
+                self.set(k, front, amp);
+            } else {
+                dropped += jump.abs();
+            }
         }
+        self.untracked = (untracked + dropped, t);
+    }
+
+    /// The untracked fronts' `|[a]|` summed at time `t` (they all decay at the same rate).
+    fn untracked_at(&self, t: f64) -> f64 {
+        let (sum, t0) = self.untracked;
+        if sum == 0.0 {
+            return 0.0;
+        }
+        let decayed = sum * (-self.law.alpha_dt * (t - t0) / self.law.dt).exp();
+        if decayed < f64::MIN_POSITIVE {
+            0.0
+        } else {
+            decayed
+        }
+    }
+
+    /// The tracked fronts' `|[a]|` summed.
+    fn total_now(&self) -> f64 {
+        self.phase.amp[..self.len].iter().map(|a| a.abs()).sum()
+    }
+
+    /// Puts a new front into slot `k`, at the start of its first leg.
+    fn set(&mut self, k: usize, front: Front, amp: f64) {
+        self.list[k] = front;
+        (self.phase.amp[k], self.phase.leg[k], self.phase.j[k]) = (amp, 0, 0);
+        self.total = self.total_now();
     }
 
     /// Removes the dropped fronts (amplitude 0), keeping the order of the others.
     fn compact(&mut self) {
         let mut kept = 0;
         for k in 0..self.len {
-            if self.list[k].amp != 0.0 {
+            if self.phase.amp[k] != 0.0 {
                 self.list[kept] = self.list[k];
+                self.phase.amp[kept] = self.phase.amp[k];
+                self.phase.leg[kept] = self.phase.leg[k];
+                self.phase.j[kept] = self.phase.j[k];
                 kept += 1;
             }
         }
@@ -244,12 +312,24 @@ impl Fronts {
     /// to its new lattice `new`; every front moves on by the step.
     pub fn step(&mut self, new: &mut Pair) {
         let law = self.law;
-        for fr in self.list[..self.len].iter_mut() {
-            if fr.amp == 0.0 {
+        let plain = law.mem == 0.0 && law.free();
+        let n = law.cells as usize;
+        if new.u.len() != n + 1 || new.d.len() != n + 1 {
+            return;
+        }
+        for k in 0..self.len {
+            let amp = self.phase.amp[k];
+            if amp == 0.0 {
                 continue;
             }
-            law.crossings(fr, |c| law.apply(new, c));
-            law.advance(fr);
+            let (leg, j, w) = (self.phase.leg[k], self.phase.j[k], self.list[k].w);
+            if plain {
+                law.transport_free(new, amp, leg, j as usize, &w);
+            } else {
+                law.crossings(amp, leg, j as usize, &w, |c| law.apply(new, c));
+            }
+            let (amp, leg, j) = law.advance(amp, leg, j, w.floor);
+            (self.phase.amp[k], self.phase.leg[k], self.phase.j[k]) = (amp, leg, j);
         }
     }
 
@@ -259,11 +339,13 @@ impl Fronts {
         let law = self.law;
         let n = law.cells as usize;
         let mut head = HeadDelta::default();
-        for fr in self.list[..self.len].iter() {
-            if fr.amp == 0.0 {
+        for k in 0..self.len {
+            let (amp, leg, j) = (self.phase.amp[k], self.phase.leg[k], self.phase.j[k]);
+            // Only a leg that starts, or a downward one in its first two steps, reaches it.
+            if amp == 0.0 || j > 1 || (j == 1 && leg % 2 == 0) {
                 continue;
             }
-            law.crossings(fr, |c| {
+            law.crossings(amp, leg, j as usize, &self.list[k].w, |c| {
                 if c.node == n {
                     law.head_delta(&mut head, c);
                 }
@@ -281,29 +363,42 @@ impl Fronts {
     pub fn injection(&self) -> f64 {
         let l = &self.law;
         let per = 4.0 * (l.alpha_dt + l.mem.abs() + l.mass.abs()) * (1.0 + l.g + l.psi) * 3.0;
-        self.list[..self.len]
-            .iter()
-            .map(|f| f.amp.abs() * (1.0 + l.alpha_dt))
-            .sum::<f64>()
-            * per
+        self.total * (1.0 + l.alpha_dt) * per
     }
 
-    /// A front of a decoded state, its weights from this rod's law; whether it fits the grid.
-    pub fn restore(&mut self, f: Front) -> bool {
+    /// A front of a decoded state and its phase (amplitude, leg, step), its weights from this
+    /// rod's law; whether it fits the grid.
+    pub fn restore(&mut self, f: Front, (amp, leg, j): (f64, u64, u64)) -> bool {
         let ok = self.len < FRONTS
             && (0.0..1.0).contains(&f.f)
-            && f.j < self.law.cells
-            && [f.jump, f.amp].iter().all(|x| x.is_finite());
+            && j < self.law.cells
+            && [f.jump, amp].iter().all(|x| x.is_finite());
         if ok {
-            self.list[self.len] = Front {
+            self.len += 1;
+            let k = self.len - 1;
+            self.list[k] = Front {
                 w: self.law.weights(f.f, f.jump),
                 ..f
             };
-            self.len += 1;
+            (self.phase.amp[k], self.phase.leg[k], self.phase.j[k]) = (amp, leg, j);
+            self.total = self.total_now();
         }
         ok
     }
 }
+
+/// Whether a front of amplitude `a` is worth its work among fronts of `all` together: at
+/// least [`SHARE`] of them. The plain scheme errs by about `alpha dt |[a]|` per front, so
+/// leaving out the fronts below that share changes the error after a staircase of many small
+/// jumps (a held input changed at every communication point) by little, while an isolated jump
+/// (a step, a pulse) always is tracked.
+#[inline(always)]
+fn matters(a: f64, all: f64) -> bool {
+    a >= SHARE * all
+}
+
+/// See [`matters`].
+const SHARE: f64 = 1.0 / 16.0;
 
 /// One correction: at `node`, of the kind, by `value` (and `closure` for a head mass).
 #[derive(Clone, Copy, Debug)]
@@ -344,6 +439,7 @@ impl Law {
         };
         Law {
             cells,
+            dt,
             alpha_dt,
             decay: (-alpha_dt).exp(),
             mem,
@@ -373,73 +469,120 @@ impl Law {
         }
     }
 
-    /// Every correction of front `fr` in the step from its phase on.
+    /// Every correction of a front of amplitude `amp`, `j` steps into its leg `leg`, in the
+    /// next step.
     #[inline(always)]
-    fn crossings(&self, fr: &Front, mut visit: impl FnMut(Crossing)) {
+    fn crossings(
+        &self,
+        amp: f64,
+        leg: u64,
+        j: usize,
+        w: &Weights,
+        mut visit: impl FnMut(Crossing),
+    ) {
         let n = self.cells as usize;
-        let (amp, j) = (fr.amp, fr.j as usize);
-        let w = fr.w;
-        let mut transport = |node: usize, kind: Kind, value: f64| {
+        let paths = self.mem != 0.0 || self.mass != 0.0;
+        let mut at = |node: usize, kind: Kind, value: f64, closure: f64| {
             visit(Crossing {
                 node,
                 kind,
                 value,
-                closure: 0.0,
+                closure,
             })
         };
-        let mut deferred: [Option<Crossing>; 2] = [None, None];
         // A particle path crossed by a leg of signed amplitude `a` (+ up, - down).
-        let path = |node: usize, a: f64| Crossing {
-            node,
-            kind: Kind::Path,
-            value: a * w.mem,
-            closure: a * w.mass,
-        };
-        if fr.leg % 2 == 0 {
+        let path = |a: f64| (a * w.mem, a * w.mass);
+        if leg % 2 == 0 {
             if j >= 1 {
-                transport(j - 1, Kind::U, amp * w.a);
+                at(j - 1, Kind::U, amp * w.a, 0.0);
             }
-            transport(j, Kind::U, amp * w.b);
-            deferred[0] = Some(path(j, amp));
+            at(j, Kind::U, amp * w.b, 0.0);
+            if paths {
+                let (v, c) = path(amp);
+                at(j, Kind::Path, v, c);
+            }
         } else {
             let i = n - j;
-            transport(i, Kind::D, amp * w.b);
+            at(i, Kind::D, amp * w.b, 0.0);
             if j >= 1 {
-                transport(i + 1, Kind::D, amp * w.a);
+                at(i + 1, Kind::D, amp * w.a, 0.0);
             }
-            deferred[0] = Some(path(i, -amp));
+            if paths {
+                let (v, c) = path(-amp);
+                at(i, Kind::Path, v, c);
+            }
         }
-        if j == 0 && fr.leg >= 1 {
+        if j == 0 && leg >= 1 {
             // The leg that ended in this step at a boundary: its amplitude before the
             // reflection (the factor is +-1, its own inverse).
-            if (fr.leg - 1) % 2 == 0 {
+            if (leg - 1) % 2 == 0 {
                 let prev = amp * self.head;
-                transport(n - 1, Kind::U, prev * w.a);
-                deferred[1] = Some(path(n, prev));
+                at(n - 1, Kind::U, prev * w.a, 0.0);
+                if paths {
+                    let (v, c) = path(prev);
+                    at(n, Kind::Path, v, c);
+                }
             } else {
                 let prev = -amp;
-                transport(1, Kind::D, prev * w.a);
-                deferred[1] = Some(path(0, -prev));
-            }
-        }
-        if self.mem != 0.0 || self.mass != 0.0 {
-            for c in deferred.into_iter().flatten() {
-                visit(c);
+                at(1, Kind::D, prev * w.a, 0.0);
+                if paths {
+                    let (v, c) = path(-prev);
+                    at(0, Kind::Path, v, c);
+                }
             }
         }
     }
 
-    /// Moves a front on by one step.
+    /// [`Law::crossings`] and [`Law::apply`] for the Maxwell rod with a free head: transport
+    /// only, the base closing `d'[0] = 2 g - u'[0]`, the head `u'[N] = d'[N]`.
     #[inline(always)]
-    fn advance(&self, fr: &mut Front) {
-        let mut amp = fr.amp * self.decay;
-        fr.j += 1;
-        if fr.j == self.cells {
-            fr.j = 0;
-            amp *= if fr.leg % 2 == 0 { self.head } else { -1.0 };
-            fr.leg += 1;
+    fn transport_free(&self, new: &mut Pair, amp: f64, leg: u64, j: usize, w: &Weights) {
+        let n = self.cells as usize;
+        let (u, d) = (&mut new.u[..=n], &mut new.d[..=n]);
+        // To u'[i] (the base closes d'[0] = 2 g - u'[0]) or to d'[i] (the head u'[N] = d'[N]).
+        let to_u = |u: &mut [f64], d: &mut [f64], i: usize, v: f64| {
+            u[i] += v;
+            if i == 0 {
+                d[0] -= v;
+            }
+        };
+        let to_d = |u: &mut [f64], d: &mut [f64], i: usize, v: f64| {
+            d[i] += v;
+            if i == n {
+                u[n] += v;
+            }
+        };
+        if leg % 2 == 0 {
+            if j >= 1 {
+                to_u(u, d, j - 1, amp * w.a);
+            }
+            to_u(u, d, j, amp * w.b);
+            if j == 0 && leg >= 1 {
+                // The downward leg that reached the base.
+                to_d(u, d, 1, -amp * w.a);
+            }
+        } else {
+            let i = n - j;
+            to_d(u, d, i, amp * w.b);
+            if j >= 1 {
+                to_d(u, d, i + 1, amp * w.a);
+            } else {
+                // The upward leg that reached the head.
+                to_u(u, d, n - 1, amp * self.head * w.a);
+            }
         }
-        fr.amp = if amp.abs() < fr.w.floor { 0.0 } else { amp };
+    }
+
+    /// A front's phase one step on.
+    #[inline(always)]
+    fn advance(&self, amp: f64, leg: u64, j: u64, floor: f64) -> (f64, u64, u64) {
+        let (mut amp, mut leg, mut j) = (amp * self.decay, leg, j + 1);
+        if j == self.cells {
+            j = 0;
+            amp *= if leg % 2 == 0 { self.head } else { -1.0 };
+            leg += 1;
+        }
+        (if amp.abs() < floor { 0.0 } else { amp }, leg, j)
     }
 
     /// Adds one correction to the new lattice, with what follows from it by linearity.

@@ -872,7 +872,12 @@ impl Rod {
         let (_, theta) = self.position(self.st.time);
         self.record_kink(theta, value, derivative);
         let jump = value - self.st.seg.input_at(self.st.time);
-        self.fronts.launch(self.st.step, theta, jump);
+        let t = if theta == 0.0 {
+            self.grid_time()
+        } else {
+            self.st.time
+        };
+        self.fronts.launch(self.st.step, theta, t, jump);
         // A segment that starts on a grid time starts exactly there, so that steps that are
         // multiples of dt give bit-identical grid values whatever their lengths.
         let (t0, dv0) = if theta == 0.0 {
@@ -906,7 +911,7 @@ impl Rod {
             st: self.st,
             outputs: (self.head, self.theta, self.prov_dv),
             vel: None,
-            fronts: self.fronts.active().then_some(self.fronts),
+            fronts: self.fronts.active().then_some(self.fronts.phase),
         };
         let steps = last.saturating_sub(self.st.step);
         let mut deferred = false;
@@ -1109,8 +1114,8 @@ impl Rod {
             let vel = self.vel.get_mut();
             (vel.cur, vel.st) = (cur, st);
         }
-        if let Some(fronts) = saved.fronts {
-            self.fronts = fronts;
+        if let Some(phase) = saved.fronts {
+            self.fronts.phase = phase;
         }
         self.lazy = OnceCell::new();
         // The failed step moved the corners' cached arrivals on to its grid time: back to the
@@ -1574,7 +1579,7 @@ struct Saved {
     st: Scalars,
     outputs: ((f64, f64), f64, f64),
     vel: Option<(usize, VelScalars)>,
-    fronts: Option<front::Fronts>,
+    fronts: Option<front::Phase>,
 }
 
 /// The rod's side of the acceleration pair's internal steps.

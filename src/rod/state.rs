@@ -12,7 +12,7 @@
 //! parameters as on a set, finiteness, the lattices below the value bound's limit), so a
 //! truncated, foreign or edited byte string leaves the rod untouched.
 
-use super::front::{Front, FRONTS};
+use super::front::{Front, Phase, FRONTS};
 use super::kernel::Pair;
 use super::{
     Corners, Grid, Kink, Material, Outputs, Rod, RodParams, Scalars, Segment, VelScalars, KINKS,
@@ -111,24 +111,30 @@ impl Field for Outputs {
     }
 }
 
-/// The tracked fronts of the input jumps (`front`): a count, then [`FRONTS`] records of the
-/// launch step, its fraction, the jump, the current amplitude, leg and step in the leg (the
-/// unused ones zero), so that the part has one size.
+/// The tracked fronts of the input jumps (`front`): a count, the untracked fronts' summed
+/// amplitude and its time, then [`FRONTS`] records of the launch step, the current leg and
+/// step in the leg, the launch's fraction, the jump and the current amplitude (the unused ones
+/// zero), so that the part has one size.
 #[derive(Clone, Copy, Debug)]
 struct FrontRecords {
     len: u64,
     list: [Front; FRONTS],
+    phase: Phase,
+    /// The untracked fronts' summed amplitude and its time.
+    untracked: (f64, f64),
 }
 
 impl Field for FrontRecords {
-    const BYTES: usize = 8 + 48 * FRONTS;
+    const BYTES: usize = 8 + 48 * FRONTS + 16;
     fn put(&self, out: &mut Vec<u8>) {
         self.len.put(out);
-        for f in &self.list {
-            for x in [f.m, f.leg, f.j] {
+        self.untracked.0.put(out);
+        self.untracked.1.put(out);
+        for (k, f) in self.list.iter().enumerate() {
+            for x in [f.m, self.phase.leg[k], self.phase.j[k]] {
                 x.put(out);
             }
-            for x in [f.f, f.jump, f.amp] {
+            for x in [f.f, f.jump, self.phase.amp[k]] {
                 x.put(out);
             }
         }
@@ -136,11 +142,17 @@ impl Field for FrontRecords {
     fn get(r: &mut Reader<'_>) -> Result<FrontRecords, StateError> {
         let mut fr = FrontRecords {
             len: r.u64()?,
+            untracked: (r.f64()?, r.f64()?),
             list: [Front::default(); FRONTS],
+            phase: Phase {
+                amp: [0.0; FRONTS],
+                leg: [0; FRONTS],
+                j: [0; FRONTS],
+            },
         };
-        for f in fr.list.iter_mut() {
-            (f.m, f.leg, f.j) = (r.u64()?, r.u64()?, r.u64()?);
-            (f.f, f.jump, f.amp) = (r.f64()?, r.f64()?, r.f64()?);
+        for (k, f) in fr.list.iter_mut().enumerate() {
+            (f.m, fr.phase.leg[k], fr.phase.j[k]) = (r.u64()?, r.u64()?, r.u64()?);
+            (f.f, f.jump, fr.phase.amp[k]) = (r.f64()?, r.f64()?, r.f64()?);
         }
         Ok(fr)
     }
@@ -148,8 +160,9 @@ impl Field for FrontRecords {
 
 impl Numbers for FrontRecords {
     fn collect(&self, all: &mut Vec<f64>) {
-        for f in &self.list {
-            all.extend([f.f, f.jump, f.amp]);
+        all.extend([self.untracked.0, self.untracked.1]);
+        for (k, f) in self.list.iter().enumerate() {
+            all.extend([f.f, f.jump, self.phase.amp[k]]);
         }
     }
 }
@@ -346,6 +359,8 @@ impl Rod {
             fronts: FrontRecords {
                 len: self.fronts.len as u64,
                 list: self.fronts.list,
+                phase: self.fronts.phase,
+                untracked: self.fronts.untracked,
             },
         };
         let (acc, lat) = (&self.acc[self.cur], &vel.lats[vel.cur]);
@@ -420,11 +435,13 @@ impl Rod {
         let grid = Grid::new(&params);
         let mut fronts = grid.fronts(&params);
         fronts.wanted = self.fronts.wanted;
+        fronts.untracked = f.fronts.untracked;
         let count = usize::try_from(f.fronts.len).unwrap_or(usize::MAX);
         if !(count <= FRONTS
-            && f.fronts.list[..count]
-                .iter()
-                .all(|x| x.m <= f.step && fronts.restore(*x)))
+            && (0..count).all(|k| {
+                let (x, ph) = (f.fronts.list[k], &f.fronts.phase);
+                x.m <= f.step && fronts.restore(x, (ph.amp[k], ph.leg[k], ph.j[k]))
+            }))
         {
             return Err(StateError(
                 "rod state holds input-jump fronts that do not fit its grid".into(),
