@@ -8,7 +8,7 @@ mod common;
 use common::drive::{grid_walk, paper, step_to, G};
 use common::exact::{maxwell_head_acceleration, maxwell_stress, PiecewiseLinear};
 use common::laplace::{self, Method, Sls};
-use viscoelastic_spine::rod::{Material, Rod, RodParams};
+use viscoelastic_spine::rod::{Kernel, Material, Rod, RodParams};
 
 const A: f64 = 10.0 * G;
 const T_END: f64 = 0.3;
@@ -225,5 +225,235 @@ fn without_the_fronts_a_jump_costs_an_order() {
         let order = (e1 / e2).log2();
         println!("{case:?}, pulse, plain scheme: head {e1:.3e} at N = 100, order {order:.2}");
         assert!(e1 > 5e-5 && order < 1.2, "{case:?}: {e1:e}, order {order}");
+    }
+}
+
+/// The head acceleration's largest error (of the jump) at the communication points 1 ms apart
+/// that are at least 1 ms from a front's arrival, against the Laplace inversion, for any law
+/// and head.
+fn head_errors(p: RodParams, g: &PiecewiseLinear, fronts: bool) -> f64 {
+    let m = reference(&p);
+    let mut rod = Rod::new(p).unwrap();
+    rod.set_jump_fronts(fronts);
+    let mut eh = 0.0f64;
+    step_to(&mut rod, g, T_END, H, |rod| {
+        let t = rod.time();
+        if !laplace::near_front(&m, g, p.length, t, MARGIN) {
+            let exact = laplace::head_acceleration(&m, g, t, Method::Reflection);
+            eh = eh.max((rod.outputs().head_acceleration - exact).abs() / A);
+        }
+    });
+    eh
+}
+
+#[test]
+fn a_head_mass_takes_the_jumps_at_second_order() {
+    // A 5 kg head: its acceleration is continuous, the stress under it jumps by twice the
+    // arriving front's, and the head's trapezoidal rule is corrected like a particle path.
+    // What remains is the second-order error of resolving the head's own response (time scale
+    // M / (Z A), about 5 ms) with dt = 0.3 ms.
+    let ns = [50u32, 100, 200, 400];
+    for material in [Material::Maxwell, Material::StandardLinearSolid] {
+        for (name, g) in inputs() {
+            let p = |n: u32| RodParams {
+                head_mass: 5.0,
+                ..paper(material, n)
+            };
+            let errs: Vec<f64> = ns.iter().map(|&n| head_errors(p(n), &g, true)).collect();
+            let plain = head_errors(p(100), &g, false);
+            println!(
+                "{material:?}, 5 kg head, {name}: head {:.2e} at N = 100 ({plain:.2e} plain), \
+                 N = 50..400 {errs:?}",
+                errs[1]
+            );
+            assert!(
+                errs[1] <= 1.5e-3 && plain >= 20.0 * errs[1],
+                "{material:?} {name}"
+            );
+            for k in 0..ns.len() - 1 {
+                let order = (errs[k] / errs[k + 1]).log2();
+                assert!(
+                    order >= 1.9,
+                    "{material:?} {name}: order {order} at N = {}",
+                    ns[k]
+                );
+            }
+        }
+    }
+}
+
+/// A pulse with its ends off the grid, then a held input changed at every 1 ms point.
+fn held_input(t: f64) -> f64 {
+    let k = (t / H + 1e-9).floor();
+    if t < 0.0203 {
+        if t >= 0.0047 {
+            A
+        } else {
+            0.0
+        }
+    } else {
+        0.3 * A * (1.0 + (40.0 * k * H).sin())
+    }
+}
+
+/// Runs `held_input` to 0.2 s in steps of `h` (a divisor of 1 ms, or the pulse's ends), and
+/// records the grid lattices at every whole millisecond.
+fn run_held(p: RodParams, kernel: Kernel, h: f64) -> Vec<(Vec<f64>, Vec<f64>, f64)> {
+    let mut rod = Rod::new(p).unwrap();
+    rod.set_kernel(kernel);
+    let mut out = Vec::new();
+    let ends = [0.0047, 0.0203];
+    let mut k = 0u64;
+    while rod.time() < 0.2 {
+        let t = rod.time();
+        rod.set_input(held_input(t), 0.0).unwrap();
+        // The next multiple of h, or a pulse's end before it.
+        let mut next = ((t / h + 1e-6).floor() + 1.0) * h;
+        if let Some(&e) = ends.iter().find(|&&e| e > t + 1e-12 && e < next - 1e-12) {
+            next = e;
+        }
+        rod.advance(next - t).unwrap();
+        if (rod.time() / H - (rod.time() / H).round()).abs() < 1e-9 {
+            k += 1;
+            out.push((
+                rod.acceleration_profile(),
+                rod.stress_profile(),
+                rod.outputs().head_acceleration,
+            ));
+        }
+    }
+    assert!(k >= 199, "{k} whole milliseconds");
+    out
+}
+
+#[test]
+fn jumps_give_the_same_bits_for_any_kernel_and_any_steps() {
+    for material in [Material::Maxwell, Material::StandardLinearSolid] {
+        for head_mass in [0.0, 5.0] {
+            let p = RodParams {
+                head_mass,
+                ..paper(material, 100)
+            };
+            let reference = run_held(p, Kernel::Portable, H);
+            assert_eq!(reference, run_held(p, Kernel::Avx2, H), "{material:?} AVX2");
+            assert_eq!(
+                reference,
+                run_held(p, Kernel::Avx2, 0.25 * H),
+                "{material:?} 0.25 ms"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_saved_state_carries_the_fronts() {
+    let g = pulse();
+    for material in [Material::Maxwell, Material::StandardLinearSolid] {
+        let p = paper(material, 100);
+        let mut rod = Rod::new(p).unwrap();
+        step_to(&mut rod, &g, 0.0253, H, |_| {});
+        let mut bytes = Vec::new();
+        rod.encode_state(&mut bytes);
+        let mut restored = Rod::new(p).unwrap();
+        restored.decode_state(&bytes).unwrap();
+        // A rod without the fronts would continue with the plain scheme's error.
+        let mut bare = Rod::new(p).unwrap();
+        bare.set_jump_fronts(false);
+        step_to(&mut bare, &g, 0.0253, H, |_| {});
+        let (mut differs, t_end) = (false, 0.15);
+        let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
+        step_to(&mut rod, &g, t_end, H, |r| a.push(*r.outputs()));
+        step_to(&mut restored, &g, t_end, H, |r| b.push(*r.outputs()));
+        step_to(&mut bare, &g, t_end, H, |r| c.push(*r.outputs()));
+        assert_eq!(a, b, "{material:?}: the restored rod continues bit for bit");
+        for (x, y) in a.iter().zip(&c) {
+            differs |= (x.head_acceleration - y.head_acceleration).abs() > 1e-5 * A;
+        }
+        assert!(differs, "{material:?}: the fronts make a difference");
+    }
+}
+
+/// The held value of the staircase at communication point `k` (that of `benches/jumps.rs`): a
+/// 4.5 g plateau reached in 50 ms with a slow oscillation on top.
+fn stair(k: usize) -> f64 {
+    let t = k as f64 * H;
+    4.5 * G * (t / 0.05).min(1.0) * (1.0 + 0.2 * (6.0 * t).sin())
+}
+
+#[test]
+fn a_staircase_is_as_accurate_as_the_plain_scheme() {
+    // Jumps at every 1 ms point: the fronts take the first few, the rest is the plain scheme's
+    // (first order in dt for this input; the held input itself differs from the smooth one it
+    // samples by far more).
+    let t_end = 0.15;
+    let count = (t_end / H).round() as usize;
+    let mut pts = vec![(0.0, 0.0)];
+    for k in 0..count {
+        pts.push((k as f64 * H, stair(k)));
+        pts.push(((k + 1) as f64 * H, stair(k)));
+    }
+    let g = PiecewiseLinear::new(pts);
+    let p0 = paper(Material::Maxwell, 100);
+    // Compared halfway between the points: every point is next to a front's arrival (the
+    // travel time L / c is close to a whole number of milliseconds).
+    let exact: Vec<f64> = (0..count)
+        .map(|k| {
+            let t = (k as f64 + 0.5) * H;
+            maxwell_head_acceleration(
+                &g,
+                p0.density,
+                p0.youngs_modulus,
+                p0.fluidity(),
+                p0.length,
+                t,
+            )
+        })
+        .collect();
+    let mut figures = Vec::new();
+    for cells in [100u32, 200] {
+        for fronts in [false, true] {
+            let mut rod = Rod::new(paper(Material::Maxwell, cells)).unwrap();
+            rod.set_jump_fronts(fronts);
+            let mut err = 0.0f64;
+            for (k, x) in exact.iter().enumerate() {
+                rod.set_input(stair(k), 0.0).unwrap();
+                rod.advance(0.5 * H).unwrap();
+                err = err.max((rod.head_acceleration() - x).abs() / (4.5 * G));
+                rod.advance(0.5 * H).unwrap();
+            }
+            figures.push(err);
+        }
+    }
+    println!(
+        "staircase, Maxwell, head error of the plateau: N = 100 plain {:.2e}, fronts {:.2e}; \
+         N = 200 plain {:.2e}, fronts {:.2e}",
+        figures[0], figures[1], figures[2], figures[3]
+    );
+    assert!(figures[1] <= 1.01 * figures[0] && figures[3] <= 1.01 * figures[2]);
+}
+
+#[test]
+fn a_train_of_pulses_keeps_second_order() {
+    // Three 20 ms pulses 20 ms apart: six jumps of the same size, all tracked.
+    let mut pts = vec![(0.0, 0.0)];
+    for k in 0..3 {
+        let t0 = 0.04 * f64::from(k);
+        pts.extend([(t0, A), (t0 + 0.02, A), (t0 + 0.02, 0.0)]);
+        if k < 2 {
+            pts.push((t0 + 0.04, 0.0));
+        }
+    }
+    let g = PiecewiseLinear::new(pts);
+    for case in CASES {
+        let errs: Vec<f64> = [100u32, 200]
+            .iter()
+            .map(|&n| step_errors(case, &g, n, true).0)
+            .collect();
+        let order = (errs[0] / errs[1]).log2();
+        println!(
+            "{case:?}, three pulses: head {:.2e} at N = 100, order {order:.2}",
+            errs[0]
+        );
+        assert!(errs[0] <= 2e-5 && order >= 1.9, "{case:?}: {errs:?}");
     }
 }

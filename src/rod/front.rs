@@ -62,25 +62,25 @@
 //!
 //! # Bounds
 //!
-//! A front is tracked while its amplitude is at least 1/16 of the amplitudes of all the fronts
-//! alive (tracked or not) together, and at most [`FRONTS`] are tracked (a new jump replaces the
-//! smallest when it is larger): an isolated jump, a step or a pulse, always is, while a
-//! staircase of many small jumps (a held input changed at every communication point, as every
-//! FMI 3.0 host feeds) is left to the plain scheme after its first few steps, at no cost. The
-//! plain scheme errs by about `alpha dt |[a]|` per front, so what is left out changes the error
-//! by a small fraction. The untracked fronts are kept as one sum of amplitudes (they decay at
-//! the same rate); a tracked front that falls below its share joins it. A front whose amplitude
-//! has decayed below `exp(-39.1)` (1e-17) of its jump is dropped: its corrections no longer
-//! change any value. The work is a few operations per tracked front and internal step, none
-//! per node. The rate-dependent (Cross-law) dashpot is nonlinear and is left out, and the
-//! elastic rod (`alpha = 0`) needs nothing: it is exact.
+//! A change of the input is treated as a jump when it is at least half of the input's level
+//! (the larger magnitude of the values before and after): a step, the ends of a pulse or of a
+//! train of pulses. The many small changes of a held smooth input (a staircase, changed at
+//! every communication point, as every FMI 3.0 host feeds) are left to the plain scheme, at no
+//! cost: their errors, about `alpha dt |[a]|` each with signs that vary with where each change
+//! fell in its step, partly cancel, and correcting some of them would not make the total
+//! smaller (see [`jump_like`]). At most [`FRONTS`] = 8 fronts are tracked (a new jump replaces
+//! the smallest when it is larger). A front whose amplitude has decayed below `exp(-39.1)`
+//! (1e-17) of its jump is dropped: its corrections no longer change any value. The work is a
+//! few operations per tracked front and internal step, none per node. The rate-dependent
+//! (Cross-law) dashpot is nonlinear and is left out, and the elastic rod (`alpha = 0`) needs
+//! nothing: it is exact.
 
 use super::closure::Head;
 use super::kernel::Pair;
 use super::law::Coeffs;
 
 /// Most fronts tracked at once.
-pub(crate) const FRONTS: usize = 16;
+pub(crate) const FRONTS: usize = 8;
 
 /// A front is dropped once its amplitude is below `exp(-FORGET)` of its jump.
 const FORGET: f64 = 39.1;
@@ -153,8 +153,6 @@ pub(crate) struct Fronts {
     pub wanted: bool,
     /// An upper bound of the sum of the tracked amplitudes.
     total: f64,
-    /// The untracked fronts: the sum of their `|[a]|` at the time `untracked.1`.
-    pub untracked: (f64, f64),
 }
 
 impl Fronts {
@@ -173,14 +171,12 @@ impl Fronts {
             on: law.alpha_dt > 0.0 && c.cross.is_none(),
             wanted: true,
             total: 0.0,
-            untracked: (0.0, 0.0),
         }
     }
 
     pub fn clear(&mut self) {
         self.len = 0;
         self.total = 0.0;
-        self.untracked = (0.0, 0.0);
     }
 
     /// The same fronts under new coefficients (a changed viscosity): the amplitudes decay at
@@ -188,13 +184,8 @@ impl Fronts {
     pub fn retune(&mut self, c: &Coeffs, head: Head, dt: f64, z: f64) {
         let old = *self;
         *self = Fronts::new(c, head, old.law.cells, dt, z);
-        (
-            self.wanted,
-            self.len,
-            self.phase,
-            self.total,
-            self.untracked,
-        ) = (old.wanted, old.len, old.phase, old.total, old.untracked);
+        (self.wanted, self.len, self.phase, self.total) =
+            (old.wanted, old.len, old.phase, old.total);
         for k in 0..old.len {
             let f = old.list[k];
             self.list[k] = Front {
@@ -210,24 +201,30 @@ impl Fronts {
         self.len > 0
     }
 
-    /// Tracks a jump `jump` of the input at `(m + f) dt`, the time `t`: merged with a front
-    /// launched at the same time, else if it matters (see [`Fronts::matters`]).
-    pub fn launch(&mut self, m: u64, f: f64, t: f64, jump: f64) {
+    /// Tracks a jump `jump` of the input at `(m + f) dt` when it is a jump of the input's level
+    /// `level` (the larger magnitude of the values before and after; see [`jump_like`]):
+    /// merged with a front launched at the same time, else in a free slot, else in place of
+    /// the smallest front if it is larger.
+    pub fn launch(&mut self, m: u64, f: f64, jump: f64, level: f64) {
         if !(self.on && self.wanted) || jump == 0.0 || !jump.is_finite() {
             return;
         }
         let f = f.clamp(0.0, 1.0 - f64::EPSILON);
-        let lift = (self.law.alpha_dt * f).exp();
         let fresh = |k: usize| self.phase.leg[k] == 0 && self.phase.j[k] == 0;
-        if let Some(k) =
-            (0..self.len).find(|&k| self.list[k].m == m && self.list[k].f == f && fresh(k))
-        {
+        let same = (0..self.len).find(|&k| self.list[k].m == m && self.list[k].f == f && fresh(k));
+        if same.is_none() && !jump_like(jump, level) {
+            return;
+        }
+        // The amplitude at the committed grid time, before the jump.
+        let lift = (self.law.alpha_dt * f).exp();
+        if let Some(k) = same {
             // A second change at the same instant (no step between): one jump.
             let jump = self.list[k].jump + jump;
             let w = self.law.weights(f, jump);
             self.set(k, Front { m, f, jump, w }, jump * lift);
             return;
         }
+        self.compact();
         let front = Front {
             m,
             f,
@@ -235,49 +232,15 @@ impl Fronts {
             w: self.law.weights(f, jump),
         };
         let amp = jump * lift;
-        let untracked = self.untracked_at(t);
-        // All the fronts alive, this one included.
-        let all = untracked + self.total_now() + amp.abs();
-        let mut dropped = 0.0;
-        for k in 0..self.len {
-            let a = self.phase.amp[k].abs();
-            if a != 0.0 && !matters(a, all) {
-                self.phase.amp[k] = 0.0;
-                dropped += a;
-            }
-        }
-        self.compact();
-        if !matters(amp.abs(), all) {
-            self.untracked = (untracked + dropped + jump.abs(), t);
-            return;
-        }
         if self.len < FRONTS {
             self.len += 1;
             self.set(self.len - 1, front, amp);
-        } else {
-            let amps = &self.phase.amp;
-            let k = (1..FRONTS).fold(0, |b, k| if amps[k].abs() < amps[b].abs() { k } else { b });
-            if amp.abs() > amps[k].abs() {
-                dropped += amps[k].abs();
-                self.set(k, front, amp);
-            } else {
-                dropped += jump.abs();
-            }
+            return;
         }
-        self.untracked = (untracked + dropped, t);
-    }
-
-    /// The untracked fronts' `|[a]|` summed at time `t` (they all decay at the same rate).
-    fn untracked_at(&self, t: f64) -> f64 {
-        let (sum, t0) = self.untracked;
-        if sum == 0.0 {
-            return 0.0;
-        }
-        let decayed = sum * (-self.law.alpha_dt * (t - t0) / self.law.dt).exp();
-        if decayed < f64::MIN_POSITIVE {
-            0.0
-        } else {
-            decayed
+        let amps = &self.phase.amp;
+        let k = (1..FRONTS).fold(0, |b, k| if amps[k].abs() < amps[b].abs() { k } else { b });
+        if amp.abs() > amps[k].abs() {
+            self.set(k, front, amp);
         }
     }
 
@@ -387,18 +350,17 @@ impl Fronts {
     }
 }
 
-/// Whether a front of amplitude `a` is worth its work among fronts of `all` together: at
-/// least [`SHARE`] of them. The plain scheme errs by about `alpha dt |[a]|` per front, so
-/// leaving out the fronts below that share changes the error after a staircase of many small
-/// jumps (a held input changed at every communication point) by little, while an isolated jump
-/// (a step, a pulse) always is tracked.
+/// Whether a change `jump` of the input is a jump of its level `level` (the larger magnitude
+/// of the values before and after), at least half of it: a step, the ends of a pulse. The
+/// plain scheme errs by about `alpha dt |[a]|` per front, with signs that vary with where the
+/// jump fell in its step, so the many small changes of a held smooth input (a staircase, as
+/// every FMI 3.0 host feeds) make errors that partly cancel; correcting a few of them would
+/// change the total little and could make it larger, and correcting all would cost a front per
+/// communication point. They are left to the plain scheme.
 #[inline(always)]
-fn matters(a: f64, all: f64) -> bool {
-    a >= SHARE * all
+fn jump_like(jump: f64, level: f64) -> bool {
+    jump.abs() >= 0.5 * level
 }
-
-/// See [`matters`].
-const SHARE: f64 = 1.0 / 16.0;
 
 /// One correction: at `node`, of the kind, by `value` (and `closure` for a head mass).
 #[derive(Clone, Copy, Debug)]

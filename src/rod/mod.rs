@@ -871,13 +871,10 @@ impl Rod {
         }
         let (_, theta) = self.position(self.st.time);
         self.record_kink(theta, value, derivative);
-        let jump = value - self.st.seg.input_at(self.st.time);
-        let t = if theta == 0.0 {
-            self.grid_time()
-        } else {
-            self.st.time
-        };
-        self.fronts.launch(self.st.step, theta, t, jump);
+        let before = self.st.seg.input_at(self.st.time);
+        let level = before.abs().max(value.abs());
+        self.fronts
+            .launch(self.st.step, theta, value - before, level);
         // A segment that starts on a grid time starts exactly there, so that steps that are
         // multiples of dt give bit-identical grid values whatever their lengths.
         let (t0, dv0) = if theta == 0.0 {

@@ -111,8 +111,7 @@ impl Field for Outputs {
     }
 }
 
-/// The tracked fronts of the input jumps (`front`): a count, the untracked fronts' summed
-/// amplitude and its time, then [`FRONTS`] records of the launch step, the current leg and
+/// The tracked fronts of the input jumps (`front`): a count, then [`FRONTS`] records of the launch step, the current leg and
 /// step in the leg, the launch's fraction, the jump and the current amplitude (the unused ones
 /// zero), so that the part has one size.
 #[derive(Clone, Copy, Debug)]
@@ -120,16 +119,12 @@ struct FrontRecords {
     len: u64,
     list: [Front; FRONTS],
     phase: Phase,
-    /// The untracked fronts' summed amplitude and its time.
-    untracked: (f64, f64),
 }
 
 impl Field for FrontRecords {
-    const BYTES: usize = 8 + 48 * FRONTS + 16;
+    const BYTES: usize = 8 + 48 * FRONTS;
     fn put(&self, out: &mut Vec<u8>) {
         self.len.put(out);
-        self.untracked.0.put(out);
-        self.untracked.1.put(out);
         for (k, f) in self.list.iter().enumerate() {
             for x in [f.m, self.phase.leg[k], self.phase.j[k]] {
                 x.put(out);
@@ -142,7 +137,6 @@ impl Field for FrontRecords {
     fn get(r: &mut Reader<'_>) -> Result<FrontRecords, StateError> {
         let mut fr = FrontRecords {
             len: r.u64()?,
-            untracked: (r.f64()?, r.f64()?),
             list: [Front::default(); FRONTS],
             phase: Phase {
                 amp: [0.0; FRONTS],
@@ -160,7 +154,6 @@ impl Field for FrontRecords {
 
 impl Numbers for FrontRecords {
     fn collect(&self, all: &mut Vec<f64>) {
-        all.extend([self.untracked.0, self.untracked.1]);
         for (k, f) in self.list.iter().enumerate() {
             all.extend([f.f, f.jump, self.phase.amp[k]]);
         }
@@ -360,7 +353,6 @@ impl Rod {
                 len: self.fronts.len as u64,
                 list: self.fronts.list,
                 phase: self.fronts.phase,
-                untracked: self.fronts.untracked,
             },
         };
         let (acc, lat) = (&self.acc[self.cur], &vel.lats[vel.cur]);
@@ -435,7 +427,6 @@ impl Rod {
         let grid = Grid::new(&params);
         let mut fronts = grid.fronts(&params);
         fronts.wanted = self.fronts.wanted;
-        fronts.untracked = f.fronts.untracked;
         let count = usize::try_from(f.fronts.len).unwrap_or(usize::MAX);
         if !(count <= FRONTS
             && (0..count).all(|k| {
@@ -547,4 +538,34 @@ fn read_corners(
         corners.push_back(k);
     }
     Ok(corners)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_state_with_too_many_fronts_is_refused_and_changes_nothing() {
+        let p = RodParams::default();
+        let mut rod = Rod::new(p).unwrap();
+        rod.set_input(98.0, 0.0).unwrap();
+        rod.advance(0.0101).unwrap();
+        assert!(rod.fronts.active());
+        let mut bytes = Vec::new();
+        rod.encode_state(&mut bytes);
+        let mut other = Rod::new(p).unwrap();
+        other.decode_state(&bytes).unwrap();
+        let (a, b) = (&other.fronts, &rod.fronts);
+        assert_eq!((a.list, a.phase, a.len), (b.list, b.phase, b.len));
+        let at = Fixed::BYTES - FrontRecords::BYTES;
+        assert_eq!(bytes[at..at + 8], 1u64.to_le_bytes());
+        let mut fresh = Rod::new(p).unwrap();
+        for bad in [FRONTS as u64 + 1, u64::MAX] {
+            let mut b = bytes.clone();
+            b[at..at + 8].copy_from_slice(&bad.to_le_bytes());
+            assert!(fresh.decode_state(&b).is_err());
+            assert_eq!(fresh.time(), 0.0);
+            assert!(!fresh.fronts.active());
+        }
+    }
 }
