@@ -44,7 +44,9 @@ fn paired(params: RodParams, reps: usize) -> (f64, f64) {
             rod
         });
         for (c, b) in best.iter_mut().enumerate() {
-            for (v, rod) in rods.iter_mut().enumerate() {
+            // Which one goes first alternates, so that neither inherits the caches.
+            for v in [c % 2, 1 - c % 2] {
+                let rod = &mut rods[v];
                 let start = Instant::now();
                 for k in c * CHUNK..(c + 1) * CHUNK {
                     rod.set_input(black_box(held(k)), 0.0)

@@ -63,7 +63,8 @@
 //! # Bounds
 //!
 //! A change of the input is treated as a jump when it is at least half of the input's level
-//! (the larger magnitude of the values before and after): a step, the ends of a pulse or of a
+//! (the larger magnitude of the values before and after, or of what the slopes add in a step):
+//! a step, the ends of a pulse or of a
 //! train of pulses. The many small changes of a held smooth input (a staircase, changed at
 //! every communication point, as every FMI 3.0 host feeds) are left to the plain scheme, at no
 //! cost: their errors, about `alpha dt |[a]|` each with signs that vary with where each change

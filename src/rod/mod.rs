@@ -871,8 +871,11 @@ impl Rod {
         }
         let (_, theta) = self.position(self.st.time);
         self.record_kink(theta, value, derivative);
+        // The input's level: its magnitude before and after, and how much either slope moves it
+        // in a step (so that round-off at a zero crossing is no jump).
         let before = self.st.seg.input_at(self.st.time);
-        let level = before.abs().max(value.abs());
+        let slopes = (self.st.seg.slope.abs() + derivative.abs()) * self.grid.dt;
+        let level = before.abs().max(value.abs()).max(slopes);
         self.fronts
             .launch(self.st.step, theta, value - before, level);
         // A segment that starts on a grid time starts exactly there, so that steps that are
