@@ -42,7 +42,9 @@
 //! (`psi = (1 - theta) h / (2 (1 + h))` as in `law::sls`, `kappa = A dt / (2 M)` as in
 //! `closure::Head`), and the rest of the step follows by linearity: the kept memory enters `u'`
 //! and `d'` with `-g`, `+g`, the new memory is `kept - psi (u' - d')`, the base closes
-//! `d' = 2 g - u'`, the free head `u' = d'`, the head mass solves its `q'` again.
+//! `d' = 2 g - u'`, the free head `u' = d'`, the head mass solves its `q'` again. The
+//! provisional next head value, towards which the outputs interpolate between grid times,
+//! includes the next step's corrections at the head.
 //!
 //! # Where the crossings are
 //!
@@ -125,7 +127,6 @@ struct Weights {
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Law {
     cells: u64,
-    dt: f64,
     alpha_dt: f64,
     /// `exp(-alpha dt)`.
     decay: f64,
@@ -402,7 +403,6 @@ impl Law {
         };
         Law {
             cells,
-            dt,
             alpha_dt,
             decay: (-alpha_dt).exp(),
             mem,
