@@ -457,3 +457,81 @@ fn a_train_of_pulses_keeps_second_order() {
         assert!(errs[0] <= 2e-5 && order >= 1.9, "{case:?}: {errs:?}");
     }
 }
+
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+#[test]
+fn a_step_off_the_grid_with_random_steps_is_second_order() {
+    // A 10 g step at 12.34 ms, communication steps of 0.1 to 10 internal steps at random: the
+    // jump falls inside a step's interval and every output between grid times.
+    let g = PiecewiseLinear::new(vec![(0.01234, 0.0), (0.01234, A)]);
+    for case in [Case::MaxwellFitted, Case::Sls] {
+        let errs: Vec<f64> = [100u32, 200, 400]
+            .iter()
+            .map(|&n| {
+                let p = params(case, n);
+                let m = reference(&p);
+                let dt = p.internal_step_size();
+                let mut rod = Rod::new(p).unwrap();
+                let mut rng = Rng(0x5EED_1968);
+                let mut eh = 0.0f64;
+                while rod.time() < 0.2 {
+                    let h = (0.1 + 9.9 * rng.next()) * dt;
+                    let t1 = rod.time() + h;
+                    step_to(&mut rod, &g, t1, h, |rod| {
+                        let t = rod.time();
+                        if !laplace::near_front(&m, &g, p.length, t, MARGIN) {
+                            let (head, _) = exact(case, &p, &g, t);
+                            eh = eh.max((rod.outputs().head_acceleration - head).abs() / A);
+                        }
+                    });
+                }
+                eh
+            })
+            .collect();
+        // The second-order error's constant depends on where the jump falls in its internal
+        // step, which differs from grid to grid: the order from one N to the next scatters
+        // about 2, so it is taken over the whole range.
+        let order = 0.5 * (errs[0] / errs[2]).log2();
+        let sci: Vec<String> = errs.iter().map(|e| format!("{e:.2e}")).collect();
+        println!("{case:?}, step at 12.34 ms, random steps, N = 100, 200, 400: head {sci:?}, order {order:.2}");
+        assert!(errs[0] <= 2e-5 && order >= 1.8, "{case:?}: {errs:?}");
+    }
+}
+
+#[test]
+fn a_jump_at_the_same_fraction_of_a_step_converges_at_second_order() {
+    // The off-grid step's order scatters because its fraction of a step differs between grids;
+    // at the same fraction on every grid (the step at (k + f) dt near 12.34 ms) it is clean.
+    for f in [0.37, 0.8] {
+        for case in [Case::MaxwellFitted, Case::Sls] {
+            let e: Vec<f64> = [50u32, 100, 200, 400]
+                .iter()
+                .map(|&n| {
+                    let dt = params(case, n).internal_step_size();
+                    let tj = ((0.01234 / dt).floor() + f) * dt;
+                    let g = PiecewiseLinear::new(vec![(tj, 0.0), (tj, A)]);
+                    step_errors(case, &g, n, true).0
+                })
+                .collect();
+            let orders: Vec<f64> = e.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+            println!(
+                "{case:?}, step at fraction {f}: head {:.2e} at N = 100, orders {orders:.2?}",
+                e[1]
+            );
+            assert!(
+                e[1] <= 2e-5 && orders.iter().all(|&o| o >= 1.9),
+                "{case:?} {f}: {e:?}"
+            );
+        }
+    }
+}
