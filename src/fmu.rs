@@ -31,8 +31,8 @@ pub const RESOLUTION_FRACTION: f64 = 0.1;
 pub const STEP_BUDGET_CELL_UPDATES: f64 = 1e8;
 
 /// Version of the byte layout of [`SpineModel::encode_state`]: states of another version are
-/// refused (6: the lumbar load's peak is the rod's, no longer a field of its own; the verdict
-/// `relaxationUnresolved`).
+/// refused (6: the input jumps' fronts; the lumbar load's peak is the rod's, no longer a field of
+/// its own; the verdict `relaxationUnresolved`).
 const STATE_VERSION: u8 = 6;
 
 /// Checks a cross-section area alone.

@@ -395,6 +395,10 @@ pub(crate) trait AccelerationHooks {
     fn base_a(&self, k: u64) -> f64;
     /// The head acceleration after internal step `k`.
     fn head(&mut self, k: u64, a: f64);
+    /// Internal step `k` has written `new` (the boundaries closed): the rod's corrections of
+    /// it (the input jumps' fronts, `super::front`), before the head is read.
+    #[inline(always)]
+    fn amend(&mut self, _new: &mut Pair) {}
 }
 
 /// What the velocity pair's internal steps need from the rod and give back to it.
@@ -484,6 +488,7 @@ fn accelerate_impl<const V: u8>(
         let (old, new) = two(pairs, from, to);
         step::<false, false, V>(c, old, new, (hooks.base_a(k), 0.0));
         close_head(c, head, old, new, 0.0);
+        hooks.amend(new);
         hooks.head(k, head.p(new.u[n], new.d[n]));
         (from, to) = order.after(from, to);
     }

@@ -5,12 +5,14 @@
 //! rates; then the nodal arrays (the kernel's node variables `u, d` and, for the laws with a
 //! memory, `w`, of the acceleration pair and then of the velocity pair, caught up, so that a
 //! restored state continues bit for bit); then the remembered input corners in order of
-//! arrival (a count, then `t`, jump, slope, next arrival and its count `j` each). The caller
+//! arrival (a count, then `t`, jump, slope, next arrival and its count `j` each). The fixed part
+//! ends with the tracked fronts of the input jumps (`front`). The caller
 //! (the FMU instance) adds a version and a checksum around it; here every read is
 //! bounds-checked and every decoded value is validated before anything is changed (the
 //! parameters as on a set, finiteness, the lattices below the value bound's limit), so a
 //! truncated, foreign or edited byte string leaves the rod untouched.
 
+use super::front::{Front, Phase, FRONTS};
 use super::kernel::Pair;
 use super::{
     Corners, Grid, Kink, Material, Outputs, Rod, RodParams, Scalars, Segment, VelScalars, KINKS,
@@ -109,6 +111,55 @@ impl Field for Outputs {
     }
 }
 
+/// The tracked fronts of the input jumps (`front`): a count, then [`FRONTS`] records of the launch step, the current leg and
+/// step in the leg, the launch's fraction, the jump and the current amplitude (the unused ones
+/// zero), so that the part has one size.
+#[derive(Clone, Copy, Debug)]
+struct FrontRecords {
+    len: u64,
+    list: [Front; FRONTS],
+    phase: Phase,
+}
+
+impl Field for FrontRecords {
+    const BYTES: usize = 8 + 48 * FRONTS;
+    fn put(&self, out: &mut Vec<u8>) {
+        self.len.put(out);
+        for (k, f) in self.list.iter().enumerate() {
+            for x in [f.m, self.phase.leg[k], self.phase.j[k]] {
+                x.put(out);
+            }
+            for x in [f.f, f.jump, self.phase.amp[k]] {
+                x.put(out);
+            }
+        }
+    }
+    fn get(r: &mut Reader<'_>) -> Result<FrontRecords, StateError> {
+        let mut fr = FrontRecords {
+            len: r.u64()?,
+            list: [Front::default(); FRONTS],
+            phase: Phase {
+                amp: [0.0; FRONTS],
+                leg: [0; FRONTS],
+                j: [0; FRONTS],
+            },
+        };
+        for (k, f) in fr.list.iter_mut().enumerate() {
+            (f.m, fr.phase.leg[k], fr.phase.j[k]) = (r.u64()?, r.u64()?, r.u64()?);
+            (f.f, f.jump, fr.phase.amp[k]) = (r.f64()?, r.f64()?, r.f64()?);
+        }
+        Ok(fr)
+    }
+}
+
+impl Numbers for FrontRecords {
+    fn collect(&self, all: &mut Vec<f64>) {
+        for (k, f) in self.list.iter().enumerate() {
+            all.extend([f.f, f.jump, self.phase.amp[k]]);
+        }
+    }
+}
+
 /// Declares the fixed part of the layout: the struct, its size, its encoder and its decoder,
 /// from one list of named fields in the order of the bytes.
 macro_rules! layout {
@@ -202,6 +253,7 @@ layout! {
         peak_rate_power: f64,
         outputs: Outputs,
         rates: Outputs,
+        fronts: FrontRecords,
     }
 }
 
@@ -295,6 +347,11 @@ impl Rod {
             peak_rate_power: v.peak_rate_power,
             outputs,
             rates,
+            fronts: FrontRecords {
+                len: self.fronts.len as u64,
+                list: self.fronts.list,
+                phase: self.fronts.phase,
+            },
         };
         let (acc, lat) = (&self.acc[self.cur], &vel.lats[vel.cur]);
         out.reserve(Fixed::BYTES + 8 * 7 * self.grid.nodes + 8 + CORNER_BYTES * KINKS);
@@ -362,10 +419,24 @@ impl Rod {
         }
         let _count = r.u64()?;
         let corners = read_corners(&mut r, kinks, &params)?;
+
         if !(f.numbers().iter().all(|x| x.is_finite()) && acc.is_finite() && lat.is_finite()) {
             return Err(StateError("rod state holds non-finite numbers".into()));
         }
         let grid = Grid::new(&params);
+        let mut fronts = grid.fronts(&params);
+        fronts.wanted = self.fronts.wanted;
+        let count = usize::try_from(f.fronts.len).unwrap_or(usize::MAX);
+        if !(count <= FRONTS
+            && (0..count).all(|k| {
+                let (x, ph) = (f.fronts.list[k], &f.fronts.phase);
+                x.m <= f.step && fronts.restore(x, (ph.amp[k], ph.leg[k], ph.j[k]))
+            }))
+        {
+            return Err(StateError(
+                "rod state holds input-jump fronts that do not fit its grid".into(),
+            ));
+        }
         let bound = acc.max_abs().max(lat.max_abs()).max(f.base_v.abs());
         if !(bound * (1.0 + grid.coeffs.beta) <= LIMIT && f.compression.abs() <= LIMIT) {
             return Err(StateError(format!(
@@ -378,6 +449,7 @@ impl Rod {
                 f.time, f.step
             )));
         }
+        self.fronts = fronts;
         self.install(f, params, grid, (acc, lat), corners);
         Ok(())
     }
@@ -464,4 +536,34 @@ fn read_corners(
         corners.push_back(k);
     }
     Ok(corners)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_state_with_too_many_fronts_is_refused_and_changes_nothing() {
+        let p = RodParams::default();
+        let mut rod = Rod::new(p).unwrap();
+        rod.set_input(98.0, 0.0).unwrap();
+        rod.advance(0.0101).unwrap();
+        assert!(rod.fronts.active());
+        let mut bytes = Vec::new();
+        rod.encode_state(&mut bytes);
+        let mut other = Rod::new(p).unwrap();
+        other.decode_state(&bytes).unwrap();
+        let (a, b) = (&other.fronts, &rod.fronts);
+        assert_eq!((a.list, a.phase, a.len), (b.list, b.phase, b.len));
+        let at = Fixed::BYTES - FrontRecords::BYTES;
+        assert_eq!(bytes[at..at + 8], 1u64.to_le_bytes());
+        let mut fresh = Rod::new(p).unwrap();
+        for bad in [FRONTS as u64 + 1, u64::MAX] {
+            let mut b = bytes.clone();
+            b[at..at + 8].copy_from_slice(&bad.to_le_bytes());
+            assert!(fresh.decode_state(&b).is_err());
+            assert_eq!(fresh.time(), 0.0);
+            assert!(!fresh.fronts.active());
+        }
+    }
 }
