@@ -687,96 +687,26 @@ impl Model for SpineModel {
     }
 
     fn decode_state(&mut self, bytes: &[u8]) -> Result<(), String> {
-        let mut r = bytes;
-        let mut take = |n: usize| -> Result<&[u8], String> {
-            if r.len() < n {
-                return Err("spine state is truncated".to_string());
-            }
-            let (head, rest) = r.split_at(n);
-            r = rest;
-            Ok(head)
-        };
-        let f64_at = |b: &[u8]| {
-            let mut a = [0u8; 8];
-            a.copy_from_slice(b);
-            f64::from_le_bytes(a)
-        };
-        let version = take(1)?[0];
+        let mut r = Reader(bytes);
+        let version = r.u8()?;
         if version != STATE_VERSION {
             return Err(format!(
                 "spine state has layout version {version}, this FMU reads {STATE_VERSION}"
             ));
         }
-        let length = f64_at(take(8)?);
-        let density = f64_at(take(8)?);
-        let youngs_modulus = f64_at(take(8)?);
-        let viscosity = f64_at(take(8)?);
-        let m = take(1)?[0];
-        let material = material_from_fmi(i64::from(m))
-            .ok_or_else(|| format!("spine state has unknown material {m}"))?;
-        let equilibrium_modulus = f64_at(take(8)?);
-        let mut c = [0u8; 4];
-        c.copy_from_slice(take(4)?);
-        let cells = u32::from_le_bytes(c);
-        let area = f64_at(take(8)?);
-        check_area(area).map_err(|e| format!("spine state: {e}"))?;
-        let head_mass = f64_at(take(8)?);
-        let gravity_preload = match take(1)?[0] {
-            0 => false,
-            1 => true,
-            other => {
-                return Err(format!(
-                    "spine state has a bad gravity preload flag {other}"
-                ))
-            }
-        };
-        let rate_dependent_viscosity = match take(1)?[0] {
-            0 => false,
-            1 => true,
-            other => {
-                return Err(format!(
-                    "spine state has a bad rateDependentViscosity flag {other}"
-                ))
-            }
-        };
-        let half_viscosity_strain_rate = f64_at(take(8)?);
-        let viscosity_rate_exponent = f64_at(take(8)?);
-        let mut dri_state = [0.0; 3];
-        for x in &mut dri_state {
-            *x = f64_at(take(8)?);
-        }
-        let dri = Dri::from_array(dri_state)
+        let params = read_params(&mut r)?;
+        let dri = Dri::from_array([r.f64()?, r.f64()?, r.f64()?])
             .ok_or_else(|| "spine state has a non-finite DRI state".to_string())?;
-        let input = f64_at(take(8)?);
-        let input_derivative = f64_at(take(8)?);
-        let warned = take(1)?[0] != 0;
-        let mut code = [0u8; 8];
-        code.copy_from_slice(take(8)?);
-        let material_code = i64::from_le_bytes(code);
-        let (strain_limit, lumbar_limit) = (f64_at(take(8)?), f64_at(take(8)?));
-        let flags = take(3)?;
+        let (input, input_derivative) = (r.f64()?, r.f64()?);
+        let warned = r.u8()? != 0;
+        let material_code = i64::from_le_bytes(r.array()?);
+        let (strain_limit, lumbar_limit) = (r.f64()?, r.f64()?);
         let latched = Verdicts {
-            valid: flags[0] != 0,
-            lumbar: flags[1] != 0,
-            unresolved: flags[2] != 0,
+            valid: r.u8()? != 0,
+            lumbar: r.u8()? != 0,
+            unresolved: r.u8()? != 0,
         };
-        let has_rod = take(1)?[0];
-        let rest: &[u8] = r;
-        let params = RodParams {
-            length,
-            density,
-            youngs_modulus,
-            viscosity,
-            material,
-            equilibrium_modulus,
-            cells,
-            cross_section_area: area,
-            head_mass,
-            gravity_preload,
-            rate_dependent_viscosity,
-            half_viscosity_strain_rate,
-            viscosity_rate_exponent,
-        };
+        let has_rod = r.u8()?;
         if !(input.is_finite() && input_derivative.is_finite()) {
             return Err("spine state has a non-finite input".into());
         }
@@ -791,34 +721,7 @@ impl Model for SpineModel {
         if let Some(m) = Material::from_number(material_code) {
             effective.material = m;
         }
-        let rod = match has_rod {
-            0 => {
-                if !rest.is_empty() {
-                    return Err("spine state has trailing bytes".into());
-                }
-                None
-            }
-            1 => {
-                // Decode into the existing rod when its fixed parameters match (no allocation),
-                // else into a new one; on error nothing here has changed.
-                let same = self
-                    .rod
-                    .as_ref()
-                    .is_some_and(|r| r.params().same_fixed(&effective));
-                if same {
-                    if let Some(rod) = &mut self.rod {
-                        rod.decode_state(rest).map_err(|e| e.to_string())?;
-                    }
-                    self.rod.take()
-                } else {
-                    let mut fresh = Rod::new(effective)
-                        .map_err(|e| format!("spine state has invalid parameters: {e}"))?;
-                    fresh.decode_state(rest).map_err(|e| e.to_string())?;
-                    Some(fresh)
-                }
-            }
-            other => return Err(format!("spine state has a bad rod flag {other}")),
-        };
+        let rod = self.decode_rod(has_rod, r.0, &effective)?;
         self.params = params;
         self.dri = dri;
         self.rod = rod;
@@ -830,6 +733,105 @@ impl Model for SpineModel {
         self.latched.set(latched);
         Ok(())
     }
+}
+
+impl SpineModel {
+    /// The rod of a state (`has_rod` its flag, `rest` its bytes): decoded into the existing rod
+    /// when its fixed parameters match (no allocation), else into a new one; on error nothing
+    /// here has changed.
+    fn decode_rod(
+        &mut self,
+        has_rod: u8,
+        rest: &[u8],
+        effective: &RodParams,
+    ) -> Result<Option<Rod>, String> {
+        match has_rod {
+            0 if rest.is_empty() => Ok(None),
+            0 => Err("spine state has trailing bytes".into()),
+            1 => {
+                let same = self
+                    .rod
+                    .as_ref()
+                    .is_some_and(|r| r.params().same_fixed(effective));
+                if same {
+                    if let Some(rod) = &mut self.rod {
+                        rod.decode_state(rest).map_err(|e| e.to_string())?;
+                    }
+                    Ok(self.rod.take())
+                } else {
+                    let mut fresh = Rod::new(*effective)
+                        .map_err(|e| format!("spine state has invalid parameters: {e}"))?;
+                    fresh.decode_state(rest).map_err(|e| e.to_string())?;
+                    Ok(Some(fresh))
+                }
+            }
+            other => Err(format!("spine state has a bad rod flag {other}")),
+        }
+    }
+}
+
+/// Reads a state's bytes in order; every read checks the length.
+struct Reader<'a>(&'a [u8]);
+
+impl Reader<'_> {
+    fn array<const N: usize>(&mut self) -> Result<[u8; N], String> {
+        if self.0.len() < N {
+            return Err("spine state is truncated".to_string());
+        }
+        let (head, rest) = self.0.split_at(N);
+        self.0 = rest;
+        let mut a = [0u8; N];
+        a.copy_from_slice(head);
+        Ok(a)
+    }
+
+    fn u8(&mut self) -> Result<u8, String> {
+        Ok(self.array::<1>()?[0])
+    }
+
+    fn f64(&mut self) -> Result<f64, String> {
+        Ok(f64::from_le_bytes(self.array()?))
+    }
+
+    /// A Boolean flag, 0 or 1; anything else is refused, naming the flag.
+    fn flag(&mut self, name: &str) -> Result<bool, String> {
+        match self.u8()? {
+            0 => Ok(false),
+            1 => Ok(true),
+            other => Err(format!("spine state has a bad {name} flag {other}")),
+        }
+    }
+}
+
+/// The parameters at the start of a state, in the order `encode_state` writes them.
+fn read_params(r: &mut Reader<'_>) -> Result<RodParams, String> {
+    let (length, density, youngs_modulus, viscosity) = (r.f64()?, r.f64()?, r.f64()?, r.f64()?);
+    let m = r.u8()?;
+    let material = material_from_fmi(i64::from(m))
+        .ok_or_else(|| format!("spine state has unknown material {m}"))?;
+    let equilibrium_modulus = r.f64()?;
+    let cells = u32::from_le_bytes(r.array()?);
+    let area = r.f64()?;
+    check_area(area).map_err(|e| format!("spine state: {e}"))?;
+    let head_mass = r.f64()?;
+    let gravity_preload = r.flag("gravity preload")?;
+    let rate_dependent_viscosity = r.flag("rateDependentViscosity")?;
+    let (half_viscosity_strain_rate, viscosity_rate_exponent) = (r.f64()?, r.f64()?);
+    Ok(RodParams {
+        length,
+        density,
+        youngs_modulus,
+        viscosity,
+        material,
+        equilibrium_modulus,
+        cells,
+        cross_section_area: area,
+        head_mass,
+        gravity_preload,
+        rate_dependent_viscosity,
+        half_viscosity_strain_rate,
+        viscosity_rate_exponent,
+    })
 }
 
 fmu_shell::export_fmu!(SpineModel);
