@@ -174,6 +174,11 @@ def fmu_exact_ramp(unzipdir, cells, times, cost=None):
 
 # -- same answer first ----------------------------------------------------------------------------
 
+# The held ramp's difference between the FMU and the peers: the first held value's front (see
+# check_same_answers), about 7e-6 of the plateau at N = 100.
+HELD_JUMP_LIMIT = 2e-5
+
+
 def check_same_answers(spine2_dir, numpy_fmu_dir, times, exact, cells=100, steps=300,
                        mol_cells=200):
     """Each peer's answer against the spine FMU's before anything is timed. Returns a dict of
@@ -183,7 +188,10 @@ def check_same_answers(spine2_dir, numpy_fmu_dir, times, exact, cells=100, steps
     s = FmpySlave(spine2_dir, cells)
     ours = held_loop(s, steps, h=h)
     s.close()
-    # The numpy method of characteristics is the same scheme: the same answer to round-off.
+    # The numpy method of characteristics is the same scheme: the same answer to round-off for
+    # an input without jumps (the exact ramp below). The held ramp's first value is a jump from
+    # rest, whose front the FMU carries analytically (src/rod/front.rs) and the peers do not:
+    # held, they differ by that front's correction, below HELD_JUMP_LIMIT.
     res["numpy_vs_fmu_held"] = float(
         np.max(np.abs(numpy_held(cells, steps, h=h) - ours)) / PLATEAU)
     if numpy_fmu_dir is not None:
@@ -201,7 +209,8 @@ def check_same_answers(spine2_dir, numpy_fmu_dir, times, exact, cells=100, steps
     res["mol_bdf_vs_fmu_max"] = float(np.max(np.abs(mol - ours_exact)) / PLATEAU)
     res["mol_bdf_vs_fmu_rms"] = float(np.sqrt(np.mean((mol - ours_exact) ** 2)) / PLATEAU)
     res["mol_bdf_error_max"] = errors(mol, exact)[0]
-    for key, limit in (("numpy_vs_fmu_held", 1e-9), ("pythonfmu_vs_fmu_held", 1e-9),
+    for key, limit in (("numpy_vs_fmu_held", HELD_JUMP_LIMIT),
+                       ("pythonfmu_vs_fmu_held", HELD_JUMP_LIMIT),
                        ("numpy_vs_fmu_exact_ramp", 1e-9)):
         if key in res:
             assert res[key] <= limit, f"{key}: {res[key]:.3e} of the plateau > {limit}"

@@ -471,8 +471,10 @@ def _peers(L, results, img_prefix):
              "3 internal steps with the ramp held, unless noted):")
     L.append("")
     L.append(f"- numpy method of characteristics against the spine FMU (fmpy): "
-             f"{_e(c['numpy_vs_fmu_held'])}; with the exact ramp at t = j tau/25: "
-             f"{_e(c['numpy_vs_fmu_exact_ramp'])} (the same scheme, the same IEEE operations).")
+             f"{_e(c['numpy_vs_fmu_held'])} (the held ramp's first value is a jump from rest, "
+             "whose front the FMU carries analytically, docs/jumps.md, and the peer does not); "
+             f"with the exact ramp at t = j tau/25: {_e(c['numpy_vs_fmu_exact_ramp'])} (the "
+             "same scheme, the same IEEE operations).")
     if "pythonfmu_vs_fmu_held" in c:
         L.append(f"- the PythonFMU-wrapped numpy against the spine FMU: "
                  f"{_e(c['pythonfmu_vs_fmu_held'])}.")

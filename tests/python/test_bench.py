@@ -153,6 +153,9 @@ def test_the_benchmark_command_runs_and_writes_its_report(tmp_path):
     # The compiled host's accuracy sweep converges at second order against the exact solution.
     acc = {r["cells"]: r["max_error"] for r in host["accuracy"]}
     assert acc[50] < acc[25] / 3.5 and acc[100] < acc[50] / 3.5
-    assert results["checks"]["numpy_vs_fmu_held"] <= 1e-9
-    assert results["checks"]["pythonfmu_vs_fmu_held"] <= 1e-9
+    # Held, the FMU carries the first held value's jump as a front and the peers do not; with
+    # the exact ramp (no jump) they are the same scheme to round-off.
+    assert results["checks"]["numpy_vs_fmu_held"] <= 2e-5
+    assert results["checks"]["pythonfmu_vs_fmu_held"] <= 2e-5
+    assert results["checks"]["numpy_vs_fmu_exact_ramp"] <= 1e-9
     assert {r["cells"] for r in results["rod"]} == {10, 100, 1000, 10000}
