@@ -229,10 +229,10 @@ fn model_structure_must_list_every_output_with_dependencies() {
     assert!(msg.contains("InitialUnknown must list exactly"), "{msg}");
     let msg = refused(&edited(
         "<Output valueReference=\"11\" dependencies=\"\"/>",
-        "<Output valueReference=\"11\" dependencies=\"42\"/>",
+        "<Output valueReference=\"11\" dependencies=\"9999\"/>",
     ));
     assert!(
-        msg.contains("depends on unknown value reference 42"),
+        msg.contains("depends on unknown value reference 9999"),
         "{msg}"
     );
 }
@@ -311,10 +311,10 @@ fn fmi2_description_is_derived() {
         attr_of(&x[mat..], "<Enumeration", "declaredType"),
         Some("Material")
     );
-    // 18 scalar outputs + 11 stress elements, all without dependencies.
+    // 19 scalar outputs + 11 stress elements, all without dependencies.
     let outputs = &x[x.find("<Outputs>").unwrap()..x.find("</Outputs>").unwrap()];
-    assert_eq!(outputs.matches("<Unknown ").count(), 29);
-    assert_eq!(outputs.matches("dependencies=\"\"").count(), 29);
+    assert_eq!(outputs.matches("<Unknown ").count(), 30);
+    assert_eq!(outputs.matches("dependencies=\"\"").count(), 30);
     // A Boolean keeps its type and writes its start as true or false.
     let pre = x.find("name=\"gravityPreload\"").unwrap();
     assert_eq!(attr_of(&x[pre..], "<Boolean", "start"), Some("false"));
@@ -349,7 +349,7 @@ fn fmi2_indices_are_one_based_positions() {
     sorted.sort_unstable();
     assert_eq!(list, sorted, "InitialUnknowns must be sorted by index");
     assert_eq!(names[list[0] - 1], "waveSpeed");
-    assert_eq!(list.len(), 5 + 18 + 11);
+    assert_eq!(list.len(), 5 + 19 + 11);
 }
 
 #[test]
