@@ -64,7 +64,8 @@
 //!
 //! # Bounds
 //!
-//! A change of the input is treated as a jump when it is at least half of the input's level
+//! A change of the input is treated as a jump when it is at least three quarters of the input's
+//! level
 //! (the larger magnitude of the values before and after, or of what the slopes add in a step):
 //! a step, the ends of a pulse or of a
 //! train of pulses. The many small changes of a held smooth input (a staircase, changed at
@@ -353,7 +354,7 @@ impl Fronts {
 }
 
 /// Whether a change `jump` of the input is a jump of its level `level` (the larger magnitude
-/// of the values before and after), at least half of it: a step, the ends of a pulse. The
+/// of the values before and after), at least [`JUMP_SHARE`] of it: a step, the ends of a pulse. The
 /// plain scheme errs by about `alpha dt |[a]|` per front, with signs that vary with where the
 /// jump fell in its step, so the many small changes of a held smooth input (a staircase, as
 /// every FMI 3.0 host feeds) make errors that partly cancel; correcting a few of them would
@@ -361,8 +362,15 @@ impl Fronts {
 /// communication point. They are left to the plain scheme.
 #[inline(always)]
 fn jump_like(jump: f64, level: f64) -> bool {
-    jump.abs() >= 0.5 * level
+    jump.abs() >= JUMP_SHARE * level
 }
+
+/// The share of the input's level from which a change is a jump. Not a simple ratio: a ramp
+/// sampled from rest changes by `1 / k` of its level at its `k`-th sample, and a share of 1/2
+/// would sit on the second sample, where the rounding of the host's table decides (hosts that
+/// feed the same ramp would then get different answers). Three quarters takes the first sample
+/// (a jump from rest) and none after it.
+const JUMP_SHARE: f64 = 0.75;
 
 /// One correction: at `node`, of the kind, by `value` (and `closure` for a head mass).
 #[derive(Clone, Copy, Debug)]
