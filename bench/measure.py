@@ -174,9 +174,9 @@ def fmu_exact_ramp(unzipdir, cells, times, cost=None):
 
 # -- same answer first ----------------------------------------------------------------------------
 
-# The held ramp's difference between the FMU and the peers: the first held value's front (see
-# check_same_answers), about 7e-6 of the plateau at N = 100.
-HELD_JUMP_LIMIT = 2e-5
+# The held ramp's difference between the FMU and the peers, of the plateau: the first held
+# value's front (see check_same_answers), about 7e-6 at N = 100 and 4e-5 at N = 40.
+HELD_JUMP_LIMIT = 1e-4
 
 
 def check_same_answers(spine2_dir, numpy_fmu_dir, times, exact, cells=100, steps=300,

@@ -72,7 +72,10 @@ def test_numpy_method_of_characteristics_gives_the_fmus_answer(unzipped, version
     s.close()
     theirs = measure.numpy_held(cells, steps, h=h)
     assert np.max(np.abs(ours)) > 0.5 * PLATEAU, "the response reached the head"
-    assert np.max(np.abs(theirs - ours)) <= 1e-9 * PLATEAU
+    # The held ramp's first value is a jump from rest, whose front the FMU carries and the peer
+    # does not (see measure.HELD_JUMP_LIMIT); without jumps they agree to round-off (the exact
+    # ramp's test below).
+    assert np.max(np.abs(theirs - ours)) <= measure.HELD_JUMP_LIMIT * PLATEAU
 
 
 def test_pythonfmu_peer_gives_the_fmus_answer(unzipped):
@@ -85,7 +88,7 @@ def test_pythonfmu_peer_gives_the_fmus_answer(unzipped):
     theirs = measure.held_loop(p, steps, h=h)
     p.close()
     assert np.max(np.abs(ours)) > 0.5 * PLATEAU
-    assert np.max(np.abs(theirs - ours)) <= 1e-9 * PLATEAU
+    assert np.max(np.abs(theirs - ours)) <= measure.HELD_JUMP_LIMIT * PLATEAU
 
 
 def test_exact_ramp_peers_and_fmu_agree_and_converge(unzipped, reference):
@@ -155,7 +158,7 @@ def test_the_benchmark_command_runs_and_writes_its_report(tmp_path):
     assert acc[50] < acc[25] / 3.5 and acc[100] < acc[50] / 3.5
     # Held, the FMU carries the first held value's jump as a front and the peers do not; with
     # the exact ramp (no jump) they are the same scheme to round-off.
-    assert results["checks"]["numpy_vs_fmu_held"] <= 2e-5
-    assert results["checks"]["pythonfmu_vs_fmu_held"] <= 2e-5
+    assert results["checks"]["numpy_vs_fmu_held"] <= measure.HELD_JUMP_LIMIT
+    assert results["checks"]["pythonfmu_vs_fmu_held"] <= measure.HELD_JUMP_LIMIT
     assert results["checks"]["numpy_vs_fmu_exact_ramp"] <= 1e-9
     assert {r["cells"] for r in results["rod"]} == {10, 100, 1000, 10000}
