@@ -30,8 +30,9 @@ pub(crate) fn cross_track(x: &Cross, lat: &Pair, tracking: &mut Tracking, k: u64
 
 /// [`cross_track`] for the node's stress and strain from its `(u, d, w, f)`: the extremes per
 /// lane first (plain loops the compiler vectorizes), the node of a new peak only when one
-/// occurs, as the first node with that value (the first of equal extremes, as a scan in order
-/// would give).
+/// occurs: for the stress the first node with that value (the first of equal extremes, as a
+/// scan in order would give), for the strain the node of the last strain peak when it has the
+/// value, else the first (as the linear laws do, `Tracking::take_strain`).
 #[inline(always)]
 fn track(
     lat: &Pair,
@@ -74,7 +75,13 @@ fn track(
         tracking.hip = hip;
     }
     if elo < tracking.strain {
-        let enode = (0..len).position(|i| e(i) == elo).unwrap_or(0);
+        // The node of the last strain peak first (under a creeping load it stays there).
+        let hint = tracking.strain_hint;
+        let enode = if hint < len && e(hint) == elo {
+            hint
+        } else {
+            (0..len).position(|i| e(i) == elo).unwrap_or(0)
+        };
         tracking.strain = elo;
         tracking.strain_hint = enode;
         tracking.strain_found = Some((enode, k));
