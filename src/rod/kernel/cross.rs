@@ -1,71 +1,45 @@
 //! The rate-dependent Maxwell rod's internal steps (see [`crate::rod::law::cross`]): both pairs
 //! in lockstep, since the nonlinear dashpot couples them.
 
-use super::{two, Acc, AccelerationHooks, Kernel, Order, Pair, Tracking, VelocityHooks, LANES};
+use super::{two, AccelerationHooks, Kernel, Order, Pair, Tracking, VelocityHooks};
 use crate::rod::closure;
 use crate::rod::law::cross::{self, Arm, Cross};
 
 /// The stress and strain extremes of the rate-dependent rod's velocity lattice `lat` into
-/// `tracking`, `k` internal steps after the first (see [`crate::rod::law::cross`]). Inlined, so that
-/// the steps' AVX2 variant has its own copy.
-#[inline(always)]
+/// `tracking`, `k` internal steps after the first (see [`crate::rod::law::cross`]): for the
+/// lattice a communication step ends on. The internal steps fold the same values in their
+/// pass 1 ([`cross_send`], [`arm_send`]) and [`record`] them.
 pub(crate) fn cross_track(x: &Cross, lat: &Pair, tracking: &mut Tracking, k: u64) {
+    let (mut ks, mut ke) = (i64::MAX, i64::MAX);
+    for i in 0..lat.u.len() {
+        let (s, e) = stress_strain(x, lat, i);
+        ks = ks.min(key(s));
+        ke = ke.min(key(e));
+    }
+    record(x, lat, (value(ks), value(ke)), tracking, k);
+}
+
+/// The stress and total strain of node `i` of the velocity lattice `lat`: with the standard
+/// linear solid's arm [`Arm::stress`] and [`Arm::strain`] (`f` the memory), else the Maxwell
+/// rod's [`Cross::stress`] and [`Cross::strain`] (`f` the viscous-strain field).
+#[inline(always)]
+fn stress_strain(x: &Cross, lat: &Pair, i: usize) -> (f64, f64) {
+    let (u, d, w, f) = (lat.u[i], lat.d[i], lat.w[i], lat.f[i]);
     match &x.arm {
-        Some(arm) => track(
-            lat,
-            |u, d, r, _| arm.stress(x, u, d, r),
-            |u, d, r, m| arm.strain(x, u, d, r, m),
-            tracking,
-            k,
-        ),
-        None => track(
-            lat,
-            |u, d, r, _| x.stress(u, d, r),
-            |u, d, r, f| x.strain(u, d, r, f),
-            tracking,
-            k,
-        ),
+        Some(arm) => (arm.stress(x, u, d, w), arm.strain(x, u, d, w, f)),
+        None => (x.stress(u, d, w), x.strain(u, d, w, f)),
     }
 }
 
-/// [`cross_track`] for the node's stress and strain from its `(u, d, w, f)`: the extremes per
-/// lane first (plain loops the compiler vectorizes), the node of a new peak only when one
-/// occurs: for the stress the first node with that value (the first of equal extremes, as a
-/// scan in order would give), for the strain the node of the last strain peak when it has the
-/// value, else the first (as the linear laws do, `Tracking::take_strain`).
-#[inline(always)]
-fn track(
-    lat: &Pair,
-    stress: impl Fn(f64, f64, f64, f64) -> f64,
-    strain: impl Fn(f64, f64, f64, f64) -> f64,
-    tracking: &mut Tracking,
-    k: u64,
-) {
+/// Takes the smallest stress and strain `(lo, elo)` of `lat`, `k` internal steps after the
+/// first, into `tracking`, with the node of a new peak only when one occurs: for the stress the
+/// first node with that value (as a scan in order would give), for the strain the node of the
+/// last strain peak when it has the value (under a creeping load it stays there), else the
+/// first (as the linear laws do, `Tracking::take_strain`).
+fn record(x: &Cross, lat: &Pair, (lo, elo): (f64, f64), tracking: &mut Tracking, k: u64) {
     let len = lat.u.len();
-    let (u, d, w, f) = (&lat.u[..len], &lat.d[..len], &lat.w[..len], &lat.f[..len]);
-    let s = |i: usize| stress(u[i], d[i], w[i], f[i]);
-    let e = |i: usize| strain(u[i], d[i], w[i], f[i]);
-    let (mut sa, mut ea) = (Acc::EMPTY, Acc::EMPTY);
-    if len < LANES {
-        for i in 0..len {
-            sa.fold(i, s(i));
-            ea.fold(i, e(i));
-        }
-    } else {
-        // Chunks of known length (no bounds checks in the lanes' loop, no call); the last one
-        // overlaps the one before, and a node twice does not change an extreme.
-        let full = len / LANES * LANES;
-        let last = (full < len).then_some(len - LANES);
-        for o in (0..full).step_by(LANES).chain(last) {
-            let (cu, cd) = (&u[o..o + LANES], &d[o..o + LANES]);
-            let (cw, cf) = (&w[o..o + LANES], &f[o..o + LANES]);
-            for l in 0..LANES {
-                sa.fold(l, stress(cu[l], cd[l], cw[l], cf[l]));
-                ea.fold(l, strain(cu[l], cd[l], cw[l], cf[l]));
-            }
-        }
-    }
-    let ((lo, _), (elo, _)) = (sa.reduce(), ea.reduce());
+    let s = |i: usize| stress_strain(x, lat, i).0;
+    let e = |i: usize| stress_strain(x, lat, i).1;
     if lo < tracking.peak {
         tracking.peak = lo;
         tracking.found = Some(((0..len).position(|i| s(i) == lo).unwrap_or(0), k));
@@ -75,7 +49,6 @@ fn track(
         tracking.hip = hip;
     }
     if elo < tracking.strain {
-        // The node of the last strain peak first (under a creeping load it stays there).
         let hint = tracking.strain_hint;
         let enode = if hint < len && e(hint) == elo {
             hint
@@ -167,8 +140,8 @@ fn cross_loop<const SQRT: bool>(
         let (dv, shift) = vh.dv(k);
         let base = ah.base_a(k);
         let before = -vo.d[n];
-        cross_track(x, vo, tracking, k);
-        cross_send(x, ao, an, vo, vn, shift);
+        let lows = cross_send(x, ao, an, vo, vn, shift);
+        record(x, vo, lows, tracking, k);
         // The closures: the base's prescribed p (0 relative to the base, the input for the
         // acceleration pair), the free head's s = 0.
         vn.d[0] = closure::base(vn.u[0], 0.0);
@@ -191,7 +164,15 @@ fn cross_loop<const SQRT: bool>(
 /// in the same loop,
 /// and leaves its `1 / D` ([`Cross::send`]) in the acceleration pair's new `w` for pass 2.
 #[inline(always)]
-fn cross_send(x: &Cross, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut Pair, shift: f64) {
+fn cross_send(
+    x: &Cross,
+    ao: &Pair,
+    an: &mut Pair,
+    vo: &Pair,
+    vn: &mut Pair,
+    shift: f64,
+) -> (f64, f64) {
+    let (mut ks, mut ke) = (i64::MAX, i64::MAX);
     let len = ao.u.len();
     assert!(len >= 2 && ao.d.len() == len && ao.w.len() == len);
     assert!(an.u.len() == len && an.d.len() == len && an.w.len() == len);
@@ -216,6 +197,8 @@ fn cross_send(x: &Cross, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut Pair, shi
         for j in 0..n - 1 {
             let i = j + 1;
             let r = ow[i];
+            ks = ks.min(key(x.stress(ou[i], od[i], r)));
+            ke = ke.min(key(x.strain(ou[i], od[i], r, of[i])));
             let (lambda, inv) = x.send(op[i]);
             let xa = oa[i] - ob[i];
             let t = x.dx * r;
@@ -245,8 +228,26 @@ fn cross_send(x: &Cross, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut Pair, shi
     let (vu, _, au, _, q) = send_one(n);
     (vn.u[n - 1], an.u[n - 1], an.w[n]) = (vu, au, q);
     for i in [0, n] {
+        ks = ks.min(key(x.stress(vo.u[i], vo.d[i], vo.w[i])));
+        ke = ke.min(key(x.strain(vo.u[i], vo.d[i], vo.w[i], vo.f[i])));
         vn.f[i] = vo.f[i] + x.dt * vo.w[i];
     }
+    (value(ks), value(ke))
+}
+
+/// A key of `v` whose order as an `i64` is the order of the values (`-0` just below `+0`, NaNs
+/// beyond the infinities): the minimum of keys is a reduction the compiler vectorizes in a plain
+/// loop, which that of floats is not (its result would depend on the order for NaNs and zeros).
+#[inline(always)]
+fn key(v: f64) -> i64 {
+    let b = v.to_bits() as i64;
+    b ^ ((b >> 63) & i64::MAX)
+}
+
+/// The value of a [`key`].
+#[inline(always)]
+fn value(k: i64) -> f64 {
+    f64::from_bits((k ^ ((k >> 63) & i64::MAX)) as u64)
 }
 
 /// Pass 2 of [`cross_steps`]: every node's new rate and its `p`, from its old rate, the old
@@ -269,33 +270,14 @@ fn cross_arrive<const SQRT: bool>(
         &ao.w[..len],
         &mut an.w[..len],
     );
+    let mut high = i64::MIN;
     for i in 0..len {
         let (r, p) = x.arrive::<SQRT>(nu[i] - nd[i], ow[i], op[i], aw[i]);
         nw[i] = r;
         aw[i] = p;
+        high = high.max(key(p));
     }
-    largest(aw)
-}
-
-/// The largest of `p >= 0` (folded per lane in chunks of known length, as the extremes; the
-/// last chunk overlaps the one before).
-#[inline(always)]
-fn largest(p: &[f64]) -> f64 {
-    let len = p.len();
-    let mut acc = Acc::EMPTY;
-    if len < LANES {
-        (0..len).for_each(|i| acc.fold(i, p[i]));
-    } else {
-        let full = len / LANES * LANES;
-        let last = (full < len).then_some(len - LANES);
-        for o in (0..full).step_by(LANES).chain(last) {
-            let c = &p[o..o + LANES];
-            for (l, &x) in c.iter().enumerate() {
-                acc.fold(l, x);
-            }
-        }
-    }
-    acc.reduce().1
+    value(high)
 }
 
 /// [`cross_steps`] for the dashpot in the standard linear solid's arm (see "The standard linear
@@ -322,8 +304,8 @@ fn arm_loop<const SQRT: bool>(
         let (dv, shift) = vh.dv(k);
         let base = ah.base_a(k);
         let before = -0.5 * (vo.u[n] + vo.d[n]);
-        cross_track(x, vo, tracking, k);
-        arm_send(x, arm, ao, an, vo, vn, shift);
+        let lows = arm_send(x, arm, ao, an, vo, vn, shift);
+        record(x, vo, lows, tracking, k);
         vn.d[0] = closure::base(vn.u[0], 0.0);
         an.d[0] = closure::base(an.u[0], base);
         let pmax = arm_arrive::<SQRT>(x, arm, (ao, vo), an, vn);
@@ -363,7 +345,16 @@ fn arm_sent(x: &Cross, arm: &Arm, v: [f64; 4], a: [f64; 4], shift: f64) -> [f64;
 /// Pass 1 of [`arm_loop`]: every node sends; its particle path leaves `mu` in the new `f` of
 /// both pairs and `1 / D` in the acceleration pair's new `w`, for pass 2.
 #[inline(always)]
-fn arm_send(x: &Cross, arm: &Arm, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut Pair, shift: f64) {
+fn arm_send(
+    x: &Cross,
+    arm: &Arm,
+    ao: &Pair,
+    an: &mut Pair,
+    vo: &Pair,
+    vn: &mut Pair,
+    shift: f64,
+) -> (f64, f64) {
+    let (mut ks, mut ke) = (i64::MAX, i64::MAX);
     let len = ao.u.len();
     assert!(len >= 2 && ao.d.len() == len && ao.w.len() == len && ao.f.len() == len);
     assert!(an.u.len() == len && an.d.len() == len && an.w.len() == len && an.f.len() == len);
@@ -385,6 +376,8 @@ fn arm_send(x: &Cross, arm: &Arm, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut 
         let (am, aq) = (&mut an.f[1..n], &mut an.w[1..n]);
         for j in 0..n - 1 {
             let i = j + 1;
+            ks = ks.min(key(arm.stress(x, ou[i], od[i], ow[i])));
+            ke = ke.min(key(arm.strain(x, ou[i], od[i], ow[i], of[i])));
             let v = [ou[i], od[i], ow[i], of[i]];
             let a = [oa[i], ob[i], op[i], om[i]];
             let [vu, vd, mu, au, ad, ma, q] = arm_sent(x, arm, v, a, shift);
@@ -398,6 +391,12 @@ fn arm_send(x: &Cross, arm: &Arm, ao: &Pair, an: &mut Pair, vo: &Pair, vn: &mut 
     let (v, a) = at(n);
     let [vu, _, vm, au, _, am, q] = arm_sent(x, arm, v, a, shift);
     (vn.u[n - 1], vn.f[n], an.u[n - 1], an.f[n], an.w[n]) = (vu, vm, au, am, q);
+    for i in [0, n] {
+        let (s, e) = stress_strain(x, vo, i);
+        ks = ks.min(key(s));
+        ke = ke.min(key(e));
+    }
+    (value(ks), value(ke))
 }
 
 /// Pass 2 of [`arm_loop`]: every node's new rate, memory and `p`, then the acceleration
@@ -416,6 +415,7 @@ fn arm_arrive<const SQRT: bool>(
     assert!(an.u.len() == len && an.d.len() == len && an.w.len() == len && an.f.len() == len);
     assert!(vn.d.len() == len && vn.w.len() == len && vn.f.len() == len);
     let n = len - 1;
+    let mut high = i64::MIN;
     {
         let (nu, nd, nw, nf) = (&vn.u[..n], &vn.d[..n], &mut vn.w[..n], &mut vn.f[..n]);
         let (ua, da, aw, af) = (&an.u[..n], &an.d[..n], &mut an.w[..n], &mut an.f[..n]);
@@ -427,6 +427,7 @@ fn arm_arrive<const SQRT: bool>(
             let (r, p) = x.arrive_y::<SQRT>(y, lin, ow[i], op[i], aw[i]);
             let ra = (mu_a + arm.half_zt * (ua[i] - da[i])) * arm.compliance(x, p);
             (nw[i], nf[i], aw[i], af[i]) = (r, mu - arm.h * r, p, mu_a - arm.h * ra);
+            high = high.max(key(p));
         }
     }
     // The head's stress vanishes: sigma(r') + h r' = mu (K = h), then u' = d' + (1 - theta) dx r'
@@ -438,7 +439,7 @@ fn arm_arrive<const SQRT: bool>(
     (vn.w[n], vn.f[n], an.w[n], an.f[n]) = (r, mu - arm.h * r, p, mu_a - arm.h * ra);
     vn.u[n] = vn.d[n] + arm.sdx * r;
     an.u[n] = an.d[n] + arm.sdx * ra;
-    largest(&an.w[..len])
+    value(high.max(key(p)))
 }
 
 /// The AVX2 entry point: the portable code compiled with AVX2 enabled.

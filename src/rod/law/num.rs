@@ -182,12 +182,17 @@ pub(crate) fn pow_unit(x: f64, y: f64) -> f64 {
     const MAGIC: f64 = 6_755_399_441_055_744.0;
     let z = x.max(f64::MIN_POSITIVE);
     // ln z.
+    // The biased exponent `b` as the float `2^52 + b` (its bits below those of 2^52), less
+    // `2^52 + 1023`: the exponent as a float, exactly, without an integer conversion (which
+    // AVX2 does not have for 64-bit integers).
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
     let bits = z.to_bits();
-    let e = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let biased = f64::from_bits(TWO_52.to_bits() | ((bits >> 52) & 0x7ff));
+    let e = biased - (TWO_52 + 1023.0);
     let m0 = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
     let big = m0 > std::f64::consts::SQRT_2;
     let m = if big { m0 * 0.5 } else { m0 };
-    let kf = (e + i64::from(big)) as f64;
+    let kf = e + if big { 1.0 } else { 0.0 };
     let f = m - 1.0;
     let s = f / (2.0 + f);
     let w = s * s;
