@@ -3,10 +3,10 @@
 //! every material, and the Maxwell rod and the standard linear solid with the rate-dependent
 //! dashpot (`Cross0.5`, `Cross0.8`, `SLSCross0.5`, `SLSCross0.8`), portable and AVX2 kernels;
 //! then those against the linear Maxwell rod of the same run, at N = 100 and 1000, with the
-//! issue's cost targets; then the cost of a head mass; then, at N = 100 and 1000, a plain C
-//! loop of each scheme (`benches/reference/loops.c`, compiled here with `gcc -O3 -mavx2
-//! -ffp-contract=off`) as the reference, with the ratios. Prints tables; asserts nothing about
-//! speed.
+//! issue's cost targets; then the spread over heap layouts; then the cost of a head mass;
+//! then, at N = 100 and 1000, a plain C loop of each scheme (`benches/reference/loops.c`,
+//! compiled here with `gcc -O3 -mavx2 -ffp-contract=off`) as the reference, with the ratios.
+//! Prints tables; asserts nothing about speed.
 //!
 //! Run: `cargo bench --bench rod` (add `-- --quick` for a short run, `--only NAME` for one
 //! material).
@@ -116,6 +116,7 @@ fn main() {
         }
     }
     rate_dependence(&rows);
+    heap_layouts(budget, reps, only.as_deref());
     head_mass(budget, reps, only.as_deref());
     reference::compare(budget, reps);
 }
@@ -149,6 +150,59 @@ fn rate_dependence(rows: &[(u32, String, f64, Option<f64>)]) {
             println!(
                 "{cells:>7} {:>11} {portable:>9.2} {avx2:>9} {target:>7} {verdict:>9}",
                 r.1
+            );
+        }
+    }
+}
+
+/// The cost per cell update over heap layouts: where the allocator puts the rod's 10 to 24
+/// arrays decides how often a load and an earlier store a multiple of 4 KiB apart stall each
+/// other (4K aliasing), so one binary gives different figures in different processes. Before
+/// each rod, a set of other allocations of a given count shifts its arrays; the table gives the
+/// smallest and largest median over those layouts (AVX2 kernel), and the ratios of the
+/// smallest to the linear Maxwell rod's.
+fn heap_layouts(budget: f64, reps: usize, only: Option<&str>) {
+    println!("\n# Heap layouts: AVX2 ns per cell update, smallest and largest over 8 layouts");
+    println!(
+        "{:>7} {:>11} {:>9} {:>9} {:>14}",
+        "N", "material", "smallest", "largest", "/ Maxwell (sm)"
+    );
+    let kernel = Kernel::Avx2.supported();
+    for cells in [100u32, 1000] {
+        let laws = [
+            ("Maxwell", Material::Maxwell, false),
+            ("SLS", Material::StandardLinearSolid, false),
+            ("Cross0.5", Material::Maxwell, true),
+            ("SLSCross0.5", Material::StandardLinearSolid, true),
+        ];
+        let mut base = None;
+        for (name, material, rate) in laws {
+            if only.is_some_and(|o| o != name) {
+                continue;
+            }
+            let params = RodParams {
+                cells,
+                material,
+                rate_dependent_viscosity: rate,
+                ..RodParams::default()
+            };
+            let steps = (budget / f64::from(cells + 1)).max(100.0) as u64;
+            let mut figures: Vec<f64> = [0usize, 1, 8, 64, 100, 512, 1000, 4096]
+                .into_iter()
+                .map(|count| {
+                    let shift: Vec<Vec<f64>> = (0..count).map(|i| vec![0.0; 1 + i % 200]).collect();
+                    let ns = ns_per_cell_update(params, kernel, steps, reps);
+                    black_box(shift);
+                    ns
+                })
+                .collect();
+            figures.sort_by(f64::total_cmp);
+            let (lo, hi) = (figures[0], figures[figures.len() - 1]);
+            let base = *base.get_or_insert(lo);
+            // The ratio with its " x", so that no parser of the other tables reads this row.
+            println!(
+                "{cells:>7} {name:>11} {lo:9.3} {hi:9.3} {:>12.2} x",
+                lo / base
             );
         }
     }

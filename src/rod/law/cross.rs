@@ -99,7 +99,9 @@
 //! divisions and one power ([`Arm::factors`], [`Arm::compliance`]); the free head keeps its
 //! own scalar solve ([`Cross::root`]). The kernel's passes are plain loops without calls,
 //! which the compiler vectorizes in the AVX2 variant (the same source compiled with AVX2
-//! enabled: the same bits, tested): `benches/rod.rs` (`Cross0.5`, `Cross0.8`, `SLSCross0.5`,
+//! enabled: the same bits, tested); the stress and strain extremes fold in the first pass and
+//! the largest `p` in the second, as integer keys ordered as the values (a minimum of floats is
+//! not a reduction the compiler vectorizes): `benches/rod.rs` (`Cross0.5`, `Cross0.8`, `SLSCross0.5`,
 //! `SLSCross0.8`, and their ratios to the linear Maxwell rod against issue 17's targets).
 //!
 //! # The acceleration pair
