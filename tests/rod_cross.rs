@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::drive::{grid_walk, paper, G};
+use common::drive::{grid_walk, paper, step_to, G};
 use common::exact::PiecewiseLinear;
 use viscoelastic_spine::rod::{Material, Rod, RodParams};
 
@@ -448,4 +448,36 @@ fn portable_and_avx2_kernels_give_the_same_bits() {
             assert_eq!(trace(Kernel::Avx2), portable, "n {exponent}, N {cells}");
         }
     }
+}
+
+#[test]
+fn the_peaks_folded_in_the_internal_steps_are_those_of_the_linear_rod() {
+    // 2 ms communication steps (about seven internal steps each, whose passes fold the stress
+    // and strain extremes), the 10 g ramp held to 1 s (the strain peak grows at every step):
+    // at r_h = 1e12 /s and n = 0.9 the law is the linear one to about 1e-11, so the peaks, their
+    // places and times must be the linear rod's.
+    let g = PiecewiseLinear::ramp(PLATEAU, RISE);
+    let peaks = |p: RodParams| {
+        let mut rod = Rod::new(p).unwrap();
+        step_to(&mut rod, &g, 1.0, 2e-3, |_| {});
+        rod.peaks()
+    };
+    let (a, b) = (
+        peaks(paper(Material::Maxwell, 100)),
+        peaks(cross(100, 1e12, 0.9)),
+    );
+    println!("linear {a:?}\nrate-dependent {b:?}");
+    let rel = |x: f64, y: f64| (x - y).abs() / x.abs();
+    assert!(
+        rel(a.compressive_stress, b.compressive_stress) < 1e-8,
+        "{a:?} {b:?}"
+    );
+    assert!(rel(a.hip_stress, b.hip_stress) < 1e-8, "{a:?} {b:?}");
+    assert!(rel(a.strain, b.strain) < 1e-8, "{a:?} {b:?}");
+    assert_eq!(a.strain_position, b.strain_position);
+    assert_eq!(a.strain_time, b.strain_time);
+    assert_eq!(a.compressive_stress_position, b.compressive_stress_position);
+    assert!((a.compressive_stress_time - b.compressive_stress_time).abs() < 1e-12);
+    // Under the held load the strain keeps growing: its peak is the last grid time's.
+    assert!(a.strain_time > 0.99 && a.strain > 0.0, "{a:?}");
 }

@@ -461,3 +461,38 @@ mod avx2 {
         super::cross_steps_impl(x, acc, vel, ah, vh, tracking, peak_p);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{key, value};
+
+    #[test]
+    fn keys_are_ordered_as_the_values_and_give_them_back() {
+        let sorted = [
+            f64::NEG_INFINITY,
+            -f64::MAX,
+            -1e5,
+            -1.0,
+            -f64::MIN_POSITIVE,
+            -5e-324,
+            -0.0,
+            0.0,
+            5e-324,
+            f64::MIN_POSITIVE,
+            1.0,
+            2.5e7,
+            f64::MAX,
+            f64::INFINITY,
+        ];
+        for w in sorted.windows(2) {
+            assert!(key(w[0]) < key(w[1]), "{} {}", w[0], w[1]);
+        }
+        for x in sorted {
+            assert_eq!(value(key(x)).to_bits(), x.to_bits());
+        }
+        // NaNs lie beyond the infinities, by their sign: a minimum that is a NaN is recorded as
+        // no peak (its comparisons are false), and a step with non-finite values is rolled back.
+        assert!(key(f64::NAN) > key(f64::INFINITY));
+        assert!(key(-f64::NAN) < key(f64::NEG_INFINITY));
+    }
+}
