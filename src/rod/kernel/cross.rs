@@ -161,8 +161,9 @@ fn cross_loop<const SQRT: bool>(
 
 /// Pass 1 of [`cross_steps`]: every node sends (the velocity pair `u - dx r`, `d + dx r`, the
 /// acceleration pair `u_a - lambda x_a`, `d_a + lambda x_a`), renews its viscous-strain field
-/// in the same loop,
-/// and leaves its `1 / D` ([`Cross::send`]) in the acceleration pair's new `w` for pass 2.
+/// in the same loop, and leaves its `1 / D` ([`Cross::send`]) in the acceleration pair's new
+/// `w` for pass 2. Returns the smallest stress and strain of the old velocity lattice (folded
+/// as [`key`]s in the same loop).
 #[inline(always)]
 fn cross_send(
     x: &Cross,
@@ -251,7 +252,7 @@ fn value(k: i64) -> f64 {
 }
 
 /// Pass 2 of [`cross_steps`]: every node's new rate and its `p`, from its old rate, the old
-/// `p` and the `1 / D` of pass 1; returns the largest `p` (folded per lane, as the extremes).
+/// `p` and the `1 / D` of pass 1; returns the largest `p` (folded as a [`key`]).
 #[inline(always)]
 fn cross_arrive<const SQRT: bool>(
     x: &Cross,
@@ -343,7 +344,8 @@ fn arm_sent(x: &Cross, arm: &Arm, v: [f64; 4], a: [f64; 4], shift: f64) -> [f64;
 }
 
 /// Pass 1 of [`arm_loop`]: every node sends; its particle path leaves `mu` in the new `f` of
-/// both pairs and `1 / D` in the acceleration pair's new `w`, for pass 2.
+/// both pairs and `1 / D` in the acceleration pair's new `w`, for pass 2. Returns the smallest
+/// stress and strain of the old velocity lattice (folded as [`key`]s in the same loop).
 #[inline(always)]
 fn arm_send(
     x: &Cross,
@@ -401,7 +403,7 @@ fn arm_send(
 
 /// Pass 2 of [`arm_loop`]: every node's new rate, memory and `p`, then the acceleration
 /// pair's rate and memory from the new `sigma'`; the free head (`s' = 0`) closes `u'` from its
-/// rate. Returns the largest `p`.
+/// rate. Returns the largest `p` (folded as a [`key`]).
 #[inline(always)]
 fn arm_arrive<const SQRT: bool>(
     x: &Cross,
