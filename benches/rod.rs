@@ -162,12 +162,15 @@ fn rate_dependence(rows: &[(u32, String, f64, Option<f64>)]) {
 /// smallest and largest median over those layouts (AVX2 kernel), and the ratios of the
 /// smallest to the linear Maxwell rod's.
 fn heap_layouts(budget: f64, reps: usize, only: Option<&str>) {
-    println!("\n# Heap layouts: AVX2 ns per cell update, smallest and largest over 8 layouts");
+    let kernel = Kernel::Avx2.supported();
+    println!(
+        "\n# Heap layouts: {kernel:?} kernel, ns per cell update, smallest and largest over 8 \
+         layouts"
+    );
     println!(
         "{:>7} {:>11} {:>9} {:>9} {:>14}",
         "N", "material", "smallest", "largest", "/ Maxwell (sm)"
     );
-    let kernel = Kernel::Avx2.supported();
     for cells in [100u32, 1000] {
         let laws = [
             ("Maxwell", Material::Maxwell, false),
@@ -198,12 +201,13 @@ fn heap_layouts(budget: f64, reps: usize, only: Option<&str>) {
                 .collect();
             figures.sort_by(f64::total_cmp);
             let (lo, hi) = (figures[0], figures[figures.len() - 1]);
-            let base = *base.get_or_insert(lo);
-            // The ratio with its " x", so that no parser of the other tables reads this row.
-            println!(
-                "{cells:>7} {name:>11} {lo:9.3} {hi:9.3} {:>12.2} x",
-                lo / base
-            );
+            if name == "Maxwell" {
+                base = Some(lo);
+            }
+            // The ratio with its " x" (or "-" without the Maxwell rod's row, under `--only`), so
+            // that no parser of the other tables reads this row.
+            let ratio = base.map_or("-".to_string(), |b| format!("{:.2} x", lo / b));
+            println!("{cells:>7} {name:>11} {lo:9.3} {hi:9.3} {ratio:>14}");
         }
     }
 }

@@ -492,8 +492,10 @@ mod tests {
         for x in sorted {
             assert_eq!(value(key(x)).to_bits(), x.to_bits());
         }
-        // NaNs lie beyond the infinities, by their sign: a minimum that is a NaN is recorded as
-        // no peak (its comparisons are false), and a step with non-finite values is rolled back.
+        // NaNs lie beyond the infinities, by their sign: unlike a float fold, which skips them, a
+        // NaN with the sign bit (what 0/0 gives on x86) wins the minimum and a positive one the
+        // maximum of `p`, so that step records no new peak (its comparisons are false). Only the
+        // checked path can meet one, and it rolls a step with non-finite lattices back.
         assert!(key(f64::NAN) > key(f64::INFINITY));
         assert!(key(-f64::NAN) < key(f64::NEG_INFINITY));
     }

@@ -101,8 +101,9 @@
 //! which the compiler vectorizes in the AVX2 variant (the same source compiled with AVX2
 //! enabled: the same bits, tested); the stress and strain extremes fold in the first pass and
 //! the largest `p` in the second, as integer keys ordered as the values (a minimum of floats is
-//! not a reduction the compiler vectorizes): `benches/rod.rs` (`Cross0.5`, `Cross0.8`, `SLSCross0.5`,
-//! `SLSCross0.8`, and their ratios to the linear Maxwell rod against issue 17's targets).
+//! not a reduction the compiler vectorizes): `benches/rod.rs` (`Cross0.5`, `Cross0.8`,
+//! `SLSCross0.5`, `SLSCross0.8`, and their ratios to the linear Maxwell rod against issue 17's
+//! targets).
 //!
 //! # The acceleration pair
 //!
