@@ -10,13 +10,11 @@ use crate::rod::law::cross::{self, Arm, Cross};
 /// lattice a communication step ends on. The internal steps fold the same values in their
 /// pass 1 ([`cross_send`], [`arm_send`]) and [`record`] them.
 pub(crate) fn cross_track(x: &Cross, lat: &Pair, tracking: &mut Tracking, k: u64) {
-    let (mut ks, mut ke) = (i64::MAX, i64::MAX);
+    let mut lows = Lows::EMPTY;
     for i in 0..lat.u.len() {
-        let (s, e) = stress_strain(x, lat, i);
-        ks = ks.min(key(s));
-        ke = ke.min(key(e));
+        lows.fold(stress_strain(x, lat, i));
     }
-    record(x, lat, (value(ks), value(ke)), tracking, k);
+    record(x, lat, lows.values(), tracking, k);
 }
 
 /// The stress and total strain of node `i` of the velocity lattice `lat`: with the standard
@@ -173,7 +171,7 @@ fn cross_send(
     vn: &mut Pair,
     shift: f64,
 ) -> (f64, f64) {
-    let (mut ks, mut ke) = (i64::MAX, i64::MAX);
+    let mut lows = Lows::EMPTY;
     let len = ao.u.len();
     assert!(len >= 2 && ao.d.len() == len && ao.w.len() == len);
     assert!(an.u.len() == len && an.d.len() == len && an.w.len() == len);
@@ -198,8 +196,7 @@ fn cross_send(
         for j in 0..n - 1 {
             let i = j + 1;
             let r = ow[i];
-            ks = ks.min(key(x.stress(ou[i], od[i], r)));
-            ke = ke.min(key(x.strain(ou[i], od[i], r, of[i])));
+            lows.fold((x.stress(ou[i], od[i], r), x.strain(ou[i], od[i], r, of[i])));
             let (lambda, inv) = x.send(op[i]);
             let xa = oa[i] - ob[i];
             let t = x.dx * r;
@@ -229,11 +226,31 @@ fn cross_send(
     let (vu, _, au, _, q) = send_one(n);
     (vn.u[n - 1], an.u[n - 1], an.w[n]) = (vu, au, q);
     for i in [0, n] {
-        ks = ks.min(key(x.stress(vo.u[i], vo.d[i], vo.w[i])));
-        ke = ke.min(key(x.strain(vo.u[i], vo.d[i], vo.w[i], vo.f[i])));
+        lows.fold(stress_strain(x, vo, i));
         vn.f[i] = vo.f[i] + x.dt * vo.w[i];
     }
-    (value(ks), value(ke))
+    lows.values()
+}
+
+/// The smallest stress and strain of a lattice's nodes, folded as [`key`]s.
+#[derive(Clone, Copy)]
+struct Lows(i64, i64);
+
+impl Lows {
+    const EMPTY: Lows = Lows(i64::MAX, i64::MAX);
+
+    /// Folds a node's stress and strain `(s, e)`.
+    #[inline(always)]
+    fn fold(&mut self, (s, e): (f64, f64)) {
+        self.0 = self.0.min(key(s));
+        self.1 = self.1.min(key(e));
+    }
+
+    /// The smallest stress and strain.
+    #[inline(always)]
+    fn values(self) -> (f64, f64) {
+        (value(self.0), value(self.1))
+    }
 }
 
 /// A key of `v` whose order as an `i64` is the order of the values (`-0` just below `+0`, NaNs
@@ -356,7 +373,7 @@ fn arm_send(
     vn: &mut Pair,
     shift: f64,
 ) -> (f64, f64) {
-    let (mut ks, mut ke) = (i64::MAX, i64::MAX);
+    let mut lows = Lows::EMPTY;
     let len = ao.u.len();
     assert!(len >= 2 && ao.d.len() == len && ao.w.len() == len && ao.f.len() == len);
     assert!(an.u.len() == len && an.d.len() == len && an.w.len() == len && an.f.len() == len);
@@ -378,8 +395,8 @@ fn arm_send(
         let (am, aq) = (&mut an.f[1..n], &mut an.w[1..n]);
         for j in 0..n - 1 {
             let i = j + 1;
-            ks = ks.min(key(arm.stress(x, ou[i], od[i], ow[i])));
-            ke = ke.min(key(arm.strain(x, ou[i], od[i], ow[i], of[i])));
+            let (u, d, r, m) = (ou[i], od[i], ow[i], of[i]);
+            lows.fold((arm.stress(x, u, d, r), arm.strain(x, u, d, r, m)));
             let v = [ou[i], od[i], ow[i], of[i]];
             let a = [oa[i], ob[i], op[i], om[i]];
             let [vu, vd, mu, au, ad, ma, q] = arm_sent(x, arm, v, a, shift);
@@ -394,11 +411,9 @@ fn arm_send(
     let [vu, _, vm, au, _, am, q] = arm_sent(x, arm, v, a, shift);
     (vn.u[n - 1], vn.f[n], an.u[n - 1], an.f[n], an.w[n]) = (vu, vm, au, am, q);
     for i in [0, n] {
-        let (s, e) = stress_strain(x, vo, i);
-        ks = ks.min(key(s));
-        ke = ke.min(key(e));
+        lows.fold(stress_strain(x, vo, i));
     }
-    (value(ks), value(ke))
+    lows.values()
 }
 
 /// Pass 2 of [`arm_loop`]: every node's new rate, memory and `p`, then the acceleration
