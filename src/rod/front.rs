@@ -259,8 +259,10 @@ impl Fronts {
         self.total = self.total_now();
     }
 
-    /// Removes the dropped fronts (amplitude 0), keeping the order of the others.
-    fn compact(&mut self) {
+    /// Removes the dropped fronts (amplitude 0), keeping the order of the others: once every
+    /// front has decayed below its floor, [`Fronts::active`] is false and the internal steps
+    /// skip the corrections altogether.
+    pub fn compact(&mut self) {
         let mut kept = 0;
         for k in 0..self.len {
             if self.phase.amp[k] != 0.0 {

@@ -965,6 +965,8 @@ impl Rod {
             return Err(self.invalid_step(h));
         }
         let (last, _) = self.position(target);
+        // Dropped fronts change nothing; without them the steps need no corrections.
+        self.fronts.compact();
         let mut saved = Saved {
             cur: self.cur,
             st: self.st,
@@ -1856,6 +1858,24 @@ fn node_position(grid: &Grid, params: &RodParams, node: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_decayed_front_is_dropped_at_the_next_communication_step() {
+        // A 4.5 g jump on the paper's rod: its front decays as exp(-E t / (2 eta)), 6 /s, so it
+        // falls below exp(-39.1) of the jump after 6.5 s; one communication step later no front
+        // is left for the internal steps to visit.
+        let mut rod = Rod::new(RodParams::default()).expect("valid parameters");
+        rod.set_input(9.80665 * 4.5, 0.0).expect("finite input");
+        rod.advance(1e-3).expect("finite step");
+        assert_eq!(rod.fronts.len, 1);
+        assert!(rod.fronts.active());
+        rod.advance(1.0).expect("finite step");
+        assert!(rod.fronts.active(), "a live front stays");
+        rod.advance(6.0).expect("finite step");
+        assert!(rod.fronts.phase.amp[0] == 0.0 && rod.fronts.len == 1);
+        rod.advance(1e-3).expect("finite step");
+        assert_eq!((rod.fronts.len, rod.fronts.active()), (0, false));
+    }
 
     /// The corrections from scratch: every remembered corner's first arrival at or after the
     /// grid time, summed when it falls inside the interval (no cache, no order).
