@@ -45,6 +45,15 @@ def core_ns_per_cell(results, cells, material="Maxwell"):
     return None
 
 
+def paired_ratio(results, cells, material):
+    """The rod bench's paired ratio of `material` to the linear Maxwell rod at N = `cells` (AVX2
+    where measured), or None."""
+    for r in results.get("rod_ratios", []):
+        if r["cells"] == cells and r["material"] == material:
+            return r["avx2"] if r["avx2"] is not None else r["portable"]
+    return None
+
+
 def first_reaching(rows, target):
     for r in rows:
         if r.get("max_error") is not None and r["max_error"] <= target:
@@ -52,10 +61,6 @@ def first_reaching(rows, target):
     return None
 
 
-# The Maxwell rod's AVX2 ns per cell update before the materials change (issue 12), from the
-# full run of docs/benchmarks.md at commit b163696 (another run: a reference, not a ratio of
-# this one).
-MAXWELL_BEFORE_NS = {100: 0.714, 1000: 0.548}
 
 
 def material_targets(results):
@@ -67,24 +72,26 @@ def material_targets(results):
         rows = {r["material"]: r for r in ref if r["cells"] == cells}
         for m in ("Maxwell", "SLS"):
             if m in rows:
-                r = rows[m]["rod"] / rows[m]["c_loop"]
+                r = rows[m].get("rod_over_c", rows[m]["rod"] / rows[m]["c_loop"])
                 out.append((f"{m} rod no slower than its plain C loop, N = {cells}",
-                            f"{rows[m]['rod']:.2f} ns vs {rows[m]['c_loop']:.2f} ns: {r:.2f} x "
-                            "(same run)", _met(r <= 1.0)))
+                            f"{rows[m]['rod']:.2f} ns vs {rows[m]['c_loop']:.2f} ns (medians): "
+                            f"{r:.2f} x (median of paired samples)", _met(r <= 1.0)))
         sls, now = core_ns_per_cell(results, cells, "SLS"), core_ns_per_cell(results, cells)
-        if sls is not None and now is not None:
-            r = sls / now
-            meas = f"{sls:.2f} ns vs {now:.2f} ns: {r:.2f} x (same run, the first table)"
-            if "Maxwell" in rows and "SLS" in rows:
-                ratio = rows["SLS"]["rod"] / rows["Maxwell"]["rod"]
-                meas += f"; in the reference loops' table {ratio:.2f} x"
+        r = paired_ratio(results, cells, "SLS")
+        if sls is not None and now is not None and r is not None:
+            meas = (f"{sls:.2f} ns vs {now:.2f} ns (medians): {r:.2f} x (median of paired "
+                    "samples, the first table)")
+            if "SLS" in rows and "over_maxwell" in rows["SLS"]:
+                meas += f"; in the reference loops' table {rows['SLS']['over_maxwell']:.2f} x"
             out.append((f"standard linear solid <= 1.6 x the Maxwell rod per cell update, N = "
                         f"{cells}", meas, _met(r <= 1.6)))
-        if now is not None:
-            was = MAXWELL_BEFORE_NS[cells]
+        before = results.get("maxwell_before", {}).get(str(cells))
+        if before is not None:
+            was, now = before
             out.append((f"Maxwell rod no slower than before the materials change, N = {cells}",
-                        f"{now:.3f} ns vs {was:.3f} ns (commit b163696's run; runs here differ "
-                        f"by some 10 %): {now / was:.2f} x", _met(now <= was)))
+                        f"{now:.3f} ns vs {was:.3f} ns at commit b163696 (bench/before.sh: one "
+                        f"probe built from both trees, run in alternation, medians): "
+                        f"{now / was:.2f} x", _met(now <= was)))
     return out
 
 
@@ -189,14 +196,14 @@ def headline(results):
         base = core_ns_per_cell(results, cells)
         for law, target in (("Cross0.5", 3), ("Cross0.8", 10), ("SLSCross0.5", 3),
                             ("SLSCross0.8", 10)):
-            ns = core_ns_per_cell(results, cells, law)
-            if base is None or ns is None:
+            ns, r = core_ns_per_cell(results, cells, law), paired_ratio(results, cells, law)
+            if base is None or ns is None or r is None:
                 continue
-            r = ns / base
             what = "the Maxwell rod" if law.startswith("Cross") else "the standard linear solid"
             out.append((f"rate-dependent dashpot in {what}, exponent {law[-3:]}: per cell update "
                         f"<= {target} x the linear Maxwell rod, N = {cells}",
-                        f"{ns:.2f} ns vs {base:.2f} ns: {r:.1f} x (same run)", _met(r <= target)))
+                        f"{ns:.2f} ns vs {base:.2f} ns (medians): {r:.2f} x (median of paired "
+                        "samples)", _met(r <= target)))
     return out
 
 
@@ -344,8 +351,13 @@ def _core_throughput(L, results, img_prefix):
     L.append("One cell update is one node advanced by one internal step `dt = dx/c`, with both "
              "characteristic pairs, the compression and the peaks. The cost of a simulated second "
              "is `ns x (N + 1) x N c / L`: it grows as N^2 since `dt` shrinks with `dx`. This "
-             "bench times wall-clock time, so other work on the machine inflates it; the CPU-time "
-             "figures of the core below (`fmi_host`) are less affected.")
+             "bench times wall-clock time. On this shared machine the speed of a process drifts "
+             "by up to 1.6 times for stretches of a fraction of a second to seconds, so the bench "
+             "prepares every case of a table first and then samples them in rounds, one short "
+             "sample of each case per round: a figure is the median of a case's samples, a ratio "
+             "the median over the rounds of the two cases' ratio in the same round (the method "
+             "in `benches/rod.rs`). The CPU-time figures of the core below (`fmi_host`) are "
+             "another measure.")
     L.append("")
     L.append("| N | material | portable ns/cell | AVX2 ns/cell | CPU per simulated s |")
     L.append("| ---: | --- | ---: | ---: | ---: |")
@@ -365,8 +377,10 @@ def _core_throughput(L, results, img_prefix):
         L.append("| ---: | --- | ---: | ---: | ---: | ---: |")
         for r in ref:
             mx = next(x["rod"] for x in ref if x["cells"] == r["cells"] and x["material"] == "Maxwell")
+            over_c = r.get("rod_over_c", r["rod"] / r["c_loop"])
+            over_mx = r.get("over_maxwell", r["rod"] / mx)
             L.append(f"| {r['cells']} | {r['material']} | {r['c_loop']:.3f} | {r['rod']:.3f} | "
-                     f"{r['rod'] / r['c_loop']:.2f} | {r['rod'] / mx:.2f} |")
+                     f"{over_c:.2f} | {over_mx:.2f} |")
     steps = results["host"].get("core_internal_step_ns", {})
     if steps:
         L.append("")

@@ -75,14 +75,30 @@ def parse_rod(text):
 
 
 def parse_reference(text):
-    """Rows of the rod bench's second table: N, material, the plain C loop's and the rod's
-    AVX2 ns per cell update."""
+    """Rows of the rod bench's reference-loop table: N, material, the plain C loop's and the
+    rod's AVX2 ns per cell update (medians), and the paired ratios rod / C loop and rod / the
+    Maxwell rod."""
     rows = []
     for line in text.splitlines():
-        m = re.match(r"\s*(\d+)\s+(Maxwell|SLS)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)\s*$", line)
+        m = re.match(r"\s*(\d+)\s+(Maxwell|SLS)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)\s*$",
+                     line)
         if m:
             rows.append(dict(cells=int(m[1]), material=m[2], c_loop=float(m[3]),
-                             rod=float(m[4])))
+                             rod=float(m[4]), rod_over_c=float(m[5]),
+                             over_maxwell=float(m[6])))
+    return rows
+
+
+def parse_ratios(text):
+    """Rows of the rod bench's ratio table: N, material, and the paired ratios to the linear
+    Maxwell rod on the portable and the AVX2 kernel."""
+    rows = []
+    for line in text.splitlines():
+        m = re.match(r"\s*(\d+)\s+(Elastic|Maxwell|SLS|(?:SLS)?Cross[\d.]+)\s+([\d.]+)\s+"
+                     r"([\d.]+|n/a)\s+ratio\s*$", line)
+        if m:
+            rows.append(dict(cells=int(m[1]), material=m[2], portable=float(m[3]),
+                             avx2=None if m[4] == "n/a" else float(m[4])))
     return rows
 
 
@@ -160,6 +176,24 @@ def run_cargo_benches(out, quick, spine, noop, numpy_fmu, stages):
     host_args = ["--json", str(out / "fmi_host.json")] + (["--quick"] if quick else [])
     stages.next("compiled host loop (cargo bench --bench fmi_host)")
     cargo(["bench", "--bench", "fmi_host", "--", *host_args], env=env)
+    stages.next("the Maxwell rod before the materials change (bench/before.sh)")
+    if quick:
+        # It builds the older tree (a minute or two): the full run only.
+        log("skipped under --quick")
+        (out / "before.txt").write_text("skipped under --quick\n")
+        return
+    before = subprocess.run(["bash", str(HERE / "before.sh")], capture_output=True, text=True,
+                            stdin=subprocess.DEVNULL)
+    (out / "before.txt").write_text(before.stdout + before.stderr)
+
+
+def parse_before(text):
+    """The medians of bench/before.sh: {cells: (before, now)} in ns per cell update, or {}."""
+    m = re.search(r"medians, ns per cell update: before ([\d.]+) / ([\d.]+), now ([\d.]+) / "
+                  r"([\d.]+)", text)
+    if not m:
+        return {}
+    return {"100": (float(m[1]), float(m[3])), "1000": (float(m[2]), float(m[4]))}
 
 
 def extract_fmus(out, spine, noop, numpy_fmu):
@@ -275,7 +309,7 @@ def main(argv=None):
     cap = args.cap if args.cap is not None else (15.0 if quick else 180.0)
     out.mkdir(parents=True, exist_ok=True)
     started = time.time()
-    stages = Stages(total=(0 if args.skip_cargo else 3) + 8 + (0 if args.skip_sweep else 1))
+    stages = Stages(total=(0 if args.skip_cargo else 4) + 8 + (0 if args.skip_sweep else 1))
     results = dict(quick=quick, cap=cap, machine_before=machine())
     commands = [f"{Path(sys.executable).name} bench/run.py " + " ".join(argv or sys.argv[1:])]
 
@@ -289,6 +323,10 @@ def main(argv=None):
     rod_txt = (out / "rod.txt").read_text()
     results["rod"] = parse_rod(rod_txt)
     results["reference_loops"] = parse_reference(rod_txt)
+    results["rod_ratios"] = parse_ratios(rod_txt)
+    before_txt = out / "before.txt"
+    results["maxwell_before"] = parse_before(before_txt.read_text()) if before_txt.exists() else {}
+    commands.append("bash bench/before.sh")
     results["host"] = json.loads((out / "fmi_host.json").read_text())
     times, exact = measure.load_reference(out / "exact_ramp.csv")
     results["reference_points"] = len(times)

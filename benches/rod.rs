@@ -2,11 +2,21 @@
 //! both characteristic pairs, the compression, the peaks and the strain), for N = 10 ... 10000,
 //! every material, and the Maxwell rod and the standard linear solid with the rate-dependent
 //! dashpot (`Cross0.5`, `Cross0.8`, `SLSCross0.5`, `SLSCross0.8`), portable and AVX2 kernels;
-//! then those against the linear Maxwell rod of the same run, at N = 100 and 1000, with the
-//! issue's cost targets; then the spread over heap layouts; then the cost of a head mass;
-//! then, at N = 100 and 1000, a plain C loop of each scheme (`benches/reference/loops.c`,
+//! then each against the linear Maxwell rod of the same rounds, at every N, and the issue's
+//! cost targets at N = 100 and 1000; then the spread over heap layouts; then the cost of a head
+//! mass; then, at N = 100 and 1000, a plain C loop of each scheme (`benches/reference/loops.c`,
 //! compiled here with `gcc -O3 -mavx2 -ffp-contract=off`) as the reference, with the ratios.
 //! Prints tables; asserts nothing about speed.
+//!
+//! # Method
+//!
+//! On a shared (virtual) machine the speed of one process changes by up to 1.6 times for
+//! stretches of a fraction of a second to seconds, whatever it runs: one rod timed for a few
+//! seconds in a row shows it. So nothing is timed in one block: every table's cases are
+//! prepared (built and warmed up) first, then sampled in rounds, each round taking one short
+//! sample of every case in turn (from a different first case each round). A figure is the
+//! median of a case's samples; a ratio is the median over the rounds of the ratio of the two
+//! cases' samples in the same round, which both took within a few milliseconds of each other.
 //!
 //! Run: `cargo bench --bench rod` (add `-- --quick` for a short run, `--only NAME` for one
 //! material).
@@ -19,34 +29,92 @@ use std::hint::black_box;
 use std::time::Instant;
 use viscoelastic_spine::rod::{Kernel, Material, Rod, RodParams};
 
-/// Median of `reps` timings of `steps` internal steps, in ns per cell update.
-pub(crate) fn ns_per_cell_update(
-    params: RodParams,
-    kernel: Kernel,
-    steps: u64,
-    reps: usize,
-) -> f64 {
+/// One timed case: each call takes one sample and returns its ns per cell update.
+pub(crate) type Case<'a> = Box<dyn FnMut() -> f64 + 'a>;
+
+/// A rod of `params` on `kernel` under a 4.5 g input reached by a 50 ms ramp (no jump: the
+/// cost of a jump's front is `benches/jumps.rs`'), warmed up (caches, branch predictor), whose
+/// samples span `steps` internal steps in one communication step each: the per-step work is
+/// what is measured, not the per-communication-point work.
+pub(crate) fn rod_case(params: RodParams, kernel: Kernel, steps: u64) -> Case<'static> {
     let mut rod = Rod::new(params).expect("valid parameters");
     rod.set_kernel(kernel);
-    rod.set_input(9.80665 * 4.5, 0.0).expect("finite input");
+    let (g, rise) = (9.80665 * 4.5, 0.05);
+    rod.set_input(0.0, g / rise).expect("finite input");
+    rod.advance(rise).expect("finite step");
+    rod.set_input(g, 0.0).expect("finite input");
     let dt = params.internal_step_size();
     let nodes = f64::from(params.cells + 1);
-    // Warm up caches and the branch predictor.
     rod.advance(dt * steps as f64 / 4.0).expect("finite step");
-    let mut samples: Vec<f64> = (0..reps)
-        .map(|_| {
-            let start = Instant::now();
-            // One communication step spanning `steps` internal steps: the per-step work is
-            // what is measured, not the per-communication-point work.
-            rod.advance(black_box(dt * steps as f64))
-                .expect("finite step");
-            let ns = start.elapsed().as_nanos() as f64;
-            ns / (steps as f64 * nodes)
-        })
-        .collect();
-    black_box(rod.outputs());
-    samples.sort_by(f64::total_cmp);
-    samples[samples.len() / 2]
+    Box::new(move || {
+        let start = Instant::now();
+        rod.advance(black_box(dt * steps as f64))
+            .expect("finite step");
+        let ns = start.elapsed().as_nanos() as f64;
+        black_box(rod.outputs());
+        ns / (steps as f64 * nodes)
+    })
+}
+
+/// The samples of every case over `rounds` rounds: each round samples every case once, in
+/// turn, starting from case `round % len`.
+pub(crate) fn interleave(cases: &mut [Case<'_>], rounds: usize) -> Vec<Vec<f64>> {
+    let len = cases.len();
+    let mut samples = vec![Vec::with_capacity(rounds); len];
+    for round in 0..rounds {
+        for k in 0..len {
+            let i = (round + k) % len;
+            samples[i].push(cases[i]());
+        }
+    }
+    samples
+}
+
+/// The median of `values` (not empty).
+pub(crate) fn median(values: impl IntoIterator<Item = f64>) -> f64 {
+    let mut v: Vec<f64> = values.into_iter().collect();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// The median over the rounds of `a`'s sample over `b`'s in the same round.
+pub(crate) fn paired(a: &[f64], b: &[f64]) -> f64 {
+    median(a.iter().zip(b).map(|(x, y)| x / y))
+}
+
+/// How much to measure: cell updates per sample and rounds.
+#[derive(Clone, Copy)]
+pub(crate) struct Budget {
+    pub cells_per_sample: f64,
+    pub rounds: usize,
+}
+
+impl Budget {
+    /// Internal steps per sample at N = `cells`.
+    pub fn steps(&self, cells: u32) -> u64 {
+        (self.cells_per_sample / f64::from(cells + 1)).max(100.0) as u64
+    }
+}
+
+/// The printed name of a material, with the rate-dependent dashpot's exponent.
+fn name(material: Material, exponent: Option<f64>) -> String {
+    match (material, exponent) {
+        (Material::StandardLinearSolid, Some(n)) => format!("SLSCross{n}"),
+        (_, Some(n)) => format!("Cross{n}"),
+        (Material::StandardLinearSolid, _) => "SLS".to_string(),
+        (m, _) => format!("{m:?}"),
+    }
+}
+
+/// The rod parameters of a law at N = `cells`.
+fn params(cells: u32, material: Material, exponent: Option<f64>) -> RodParams {
+    RodParams {
+        cells,
+        material,
+        rate_dependent_viscosity: exponent.is_some(),
+        viscosity_rate_exponent: exponent.unwrap_or(0.5),
+        ..RodParams::default()
+    }
 }
 
 fn main() {
@@ -57,9 +125,21 @@ fn main() {
         .iter()
         .position(|a| a == "--only")
         .and_then(|i| args.get(i + 1).cloned());
-    let budget = if quick { 2e6 } else { 2e7 }; // cell updates per sample
-    let reps = if quick { 5 } else { 15 };
-    println!("# Rod core throughput (median of {reps} samples, ns per cell update)");
+    let budget = if quick {
+        Budget {
+            cells_per_sample: 5e5,
+            rounds: 9,
+        }
+    } else {
+        Budget {
+            cells_per_sample: 2e6,
+            rounds: 41,
+        }
+    };
+    println!(
+        "# Rod core throughput (median of {} interleaved samples, ns per cell update)",
+        budget.rounds
+    );
     println!(
         "# kernels: detected {:?}; elastic and Maxwell use the same update, the standard \
          linear solid adds a memory field",
@@ -81,75 +161,127 @@ fn main() {
             (Material::StandardLinearSolid, Some(0.5)),
             (Material::StandardLinearSolid, Some(0.8)),
         ])
+        .filter(|&(m, x)| {
+            only.as_ref().map_or(true, |o| {
+                *o == name(m, x) || m == Material::Maxwell && x.is_none()
+            })
+        })
         .collect();
-    let mut rows = Vec::new();
+    let mut ratios = Vec::new();
     for cells in [10u32, 100, 1000, 10000] {
-        for &(material, exponent) in &laws {
-            let params = RodParams {
-                cells,
-                material,
-                rate_dependent_viscosity: exponent.is_some(),
-                viscosity_rate_exponent: exponent.unwrap_or(0.5),
-                ..RodParams::default()
-            };
-            let steps = (budget / f64::from(cells + 1)).max(100.0) as u64;
-            let name = match (material, exponent) {
-                (Material::StandardLinearSolid, Some(n)) => format!("SLSCross{n}"),
-                (_, Some(n)) => format!("Cross{n}"),
-                (Material::StandardLinearSolid, _) => "SLS".to_string(),
-                (m, _) => format!("{m:?}"),
-            };
-            if only.as_ref().is_some_and(|o| *o != name) {
-                continue;
+        let table = throughput(cells, &laws, budget);
+        for row in &table {
+            let avx2 = row
+                .avx2
+                .map_or(format!("{:>10}", "n/a"), |x| format!("{x:10.3}"));
+            let shown = only.as_ref().map_or(true, |o| *o == row.name);
+            if shown {
+                println!("{cells:>7} {:>11} {:10.3} {avx2}", row.name, row.portable);
             }
-            let portable = ns_per_cell_update(params, Kernel::Portable, steps, reps);
-            let column = |kernel: Kernel| {
-                if kernel <= Kernel::detect() {
-                    format!("{:10.3}", ns_per_cell_update(params, kernel, steps, reps))
-                } else {
-                    format!("{:>10}", "n/a")
-                }
-            };
-            let avx2 = column(Kernel::Avx2);
-            println!("{cells:>7} {name:>11} {portable:10.3} {avx2}");
-            rows.push((cells, name, portable, avx2.trim().parse::<f64>().ok()));
         }
+        ratios.push((cells, table));
     }
-    rate_dependence(&rows);
-    heap_layouts(budget, reps, only.as_deref());
-    head_mass(budget, reps, only.as_deref());
-    reference::compare(budget, reps);
+    print_ratios(&ratios);
+    rate_dependence(&ratios);
+    heap_layouts(budget, only.as_deref());
+    head_mass(budget, only.as_deref());
+    reference::compare(budget);
 }
 
-/// The rate-dependent dashpot's cost per cell update over the linear Maxwell rod's, from the
-/// rows `(N, name, portable, avx2)` of the same run, each kernel against itself, with the
-/// issue's targets (at most 3 times for the exponent 0.5, 10 times for the others).
-fn rate_dependence(rows: &[(u32, String, f64, Option<f64>)]) {
+/// One row of the throughput table: the medians, and the paired ratios to the linear Maxwell
+/// rod on the same kernel.
+struct Row {
+    name: String,
+    portable: f64,
+    avx2: Option<f64>,
+    ratio_portable: f64,
+    ratio_avx2: Option<f64>,
+}
+
+/// Every law at N = `cells` on both kernels, interleaved (the linear Maxwell rod among them).
+fn throughput(cells: u32, laws: &[(Material, Option<f64>)], budget: Budget) -> Vec<Row> {
+    let steps = budget.steps(cells);
+    let avx2 = Kernel::Avx2 <= Kernel::detect();
+    let kernels: Vec<Kernel> = if avx2 {
+        vec![Kernel::Portable, Kernel::Avx2]
+    } else {
+        vec![Kernel::Portable]
+    };
+    let mut cases: Vec<Case> = Vec::new();
+    for &(material, exponent) in laws {
+        for &kernel in &kernels {
+            cases.push(rod_case(params(cells, material, exponent), kernel, steps));
+        }
+    }
+    let samples = interleave(&mut cases, budget.rounds);
+    let per = kernels.len();
+    let base = laws
+        .iter()
+        .position(|&(m, x)| m == Material::Maxwell && x.is_none())
+        .expect("the Maxwell rod is measured");
+    laws.iter()
+        .enumerate()
+        .map(|(i, &(material, exponent))| {
+            let s = |k: usize| &samples[i * per + k];
+            let b = |k: usize| &samples[base * per + k];
+            Row {
+                name: name(material, exponent),
+                portable: median(s(0).iter().copied()),
+                avx2: avx2.then(|| median(s(1).iter().copied())),
+                ratio_portable: paired(s(0), b(0)),
+                ratio_avx2: avx2.then(|| paired(s(1), b(1))),
+            }
+        })
+        .collect()
+}
+
+/// Every law over the linear Maxwell rod, as paired ratios.
+fn print_ratios(tables: &[(u32, Vec<Row>)]) {
     println!(
-        "\n# The rate-dependent dashpot over the linear Maxwell rod, per cell update (same run)"
+        "\n# Each law over the linear Maxwell rod, per cell update: the median of the ratios of \
+         samples in the same round, each kernel against itself"
+    );
+    println!(
+        "{:>7} {:>11} {:>9} {:>9} {:>6}",
+        "N", "material", "portable", "avx2", "ratio"
+    );
+    for (cells, rows) in tables {
+        for r in rows {
+            let avx2 = r
+                .ratio_avx2
+                .map_or("n/a".to_string(), |a| format!("{a:.3}"));
+            // The trailing word keeps the throughput table's parser off these rows.
+            println!(
+                "{cells:>7} {:>11} {:>9.3} {avx2:>9} {:>6}",
+                r.name, r.ratio_portable, "ratio"
+            );
+        }
+    }
+}
+
+/// The rate-dependent dashpot's paired ratios to the linear Maxwell rod at N = 100 and 1000,
+/// with the issue's targets (at most 3 times for the exponent 0.5, 10 times for the others).
+fn rate_dependence(tables: &[(u32, Vec<Row>)]) {
+    println!(
+        "\n# The rate-dependent dashpot over the linear Maxwell rod, per cell update (paired, \
+         as above)"
     );
     println!(
         "{:>7} {:>11} {:>9} {:>9} {:>7} {:>9}",
         "N", "material", "portable", "avx2", "target", "verdict"
     );
-    for cells in [100u32, 1000] {
-        let Some(base) = rows.iter().find(|r| r.0 == cells && r.1 == "Maxwell") else {
-            continue;
-        };
-        for r in rows
-            .iter()
-            .filter(|r| r.0 == cells && r.1.contains("Cross"))
-        {
-            let target = if r.1.ends_with("0.5") { 3.0 } else { 10.0 };
-            let portable = r.2 / base.2;
-            let avx2 = r.3.zip(base.3).map(|(a, b)| a / b);
+    for (cells, rows) in tables.iter().filter(|t| t.0 == 100 || t.0 == 1000) {
+        for r in rows.iter().filter(|r| r.name.contains("Cross")) {
+            let target = if r.name.ends_with("0.5") { 3.0 } else { 10.0 };
             // The verdict on the kernel the rod runs (AVX2 where the CPU has it).
-            let ratio = avx2.unwrap_or(portable);
+            let ratio = r.ratio_avx2.unwrap_or(r.ratio_portable);
             let verdict = if ratio <= target { "met" } else { "not met" };
-            let avx2 = avx2.map_or("n/a".to_string(), |a| format!("{a:.2}"));
+            let avx2 = r
+                .ratio_avx2
+                .map_or("n/a".to_string(), |a| format!("{a:.2}"));
             println!(
-                "{cells:>7} {:>11} {portable:>9.2} {avx2:>9} {target:>7} {verdict:>9}",
-                r.1
+                "{cells:>7} {:>11} {:>9.2} {avx2:>9} {target:>7} {verdict:>9}",
+                r.name, r.ratio_portable
             );
         }
     }
@@ -157,92 +289,102 @@ fn rate_dependence(rows: &[(u32, String, f64, Option<f64>)]) {
 
 /// The cost per cell update over heap layouts: where the allocator puts the rod's 10 to 24
 /// arrays decides how often a load and an earlier store a multiple of 4 KiB apart stall each
-/// other (4K aliasing), so one binary gives different figures in different processes. Before
-/// each rod, a set of other allocations of a given count shifts its arrays; the table gives the
-/// smallest and largest median over those layouts (AVX2 kernel), and the ratios of the
-/// smallest to the linear Maxwell rod's.
-fn heap_layouts(budget: f64, reps: usize, only: Option<&str>) {
+/// other (4K aliasing). Before each rod, a set of other allocations of a given count shifts
+/// its arrays; the eight rods of one law are sampled in rounds with the linear Maxwell rod of
+/// the first layout. The table gives the smallest and the largest median over the layouts
+/// (AVX2 kernel), and the paired ratios of those two layouts to that Maxwell rod.
+fn heap_layouts(budget: Budget, only: Option<&str>) {
     let kernel = Kernel::Avx2.supported();
     println!(
-        "\n# Heap layouts: {kernel:?} kernel, ns per cell update, smallest and largest over 8 \
-         layouts"
+        "\n# Heap layouts: {kernel:?} kernel, ns per cell update, smallest and largest median \
+         over 8 layouts, interleaved"
     );
     println!(
-        "{:>7} {:>11} {:>9} {:>9} {:>14}",
-        "N", "material", "smallest", "largest", "/ Maxwell (sm)"
+        "{:>7} {:>11} {:>9} {:>9} {:>16}",
+        "N", "material", "smallest", "largest", "/ Maxwell (sm-lg)"
     );
+    let laws = [
+        (Material::Maxwell, None),
+        (Material::StandardLinearSolid, None),
+        (Material::Maxwell, Some(0.5)),
+        (Material::StandardLinearSolid, Some(0.5)),
+    ];
     for cells in [100u32, 1000] {
-        let laws = [
-            ("Maxwell", Material::Maxwell, false),
-            ("SLS", Material::StandardLinearSolid, false),
-            ("Cross0.5", Material::Maxwell, true),
-            ("SLSCross0.5", Material::StandardLinearSolid, true),
-        ];
-        let mut base = None;
-        for (name, material, rate) in laws {
-            if only.is_some_and(|o| o != name) {
+        for (material, exponent) in laws {
+            let law = name(material, exponent);
+            if only.is_some_and(|o| o != law) {
                 continue;
             }
-            let params = RodParams {
-                cells,
-                material,
-                rate_dependent_viscosity: rate,
-                ..RodParams::default()
-            };
-            let steps = (budget / f64::from(cells + 1)).max(100.0) as u64;
-            let mut figures: Vec<f64> = [0usize, 1, 8, 64, 100, 512, 1000, 4096]
-                .into_iter()
-                .map(|count| {
-                    let shift: Vec<Vec<f64>> = (0..count).map(|i| vec![0.0; 1 + i % 200]).collect();
-                    let ns = ns_per_cell_update(params, kernel, steps, reps);
-                    black_box(shift);
-                    ns
-                })
-                .collect();
-            figures.sort_by(f64::total_cmp);
-            let (lo, hi) = (figures[0], figures[figures.len() - 1]);
-            if name == "Maxwell" {
-                base = Some(lo);
+            let steps = budget.steps(cells);
+            let mut shifts = Vec::new();
+            let mut cases: Vec<Case> = vec![rod_case(
+                params(cells, Material::Maxwell, None),
+                kernel,
+                steps,
+            )];
+            for count in [0usize, 1, 8, 64, 100, 512, 1000, 4096] {
+                shifts.push(
+                    (0..count)
+                        .map(|i| vec![0.0; 1 + i % 200])
+                        .collect::<Vec<_>>(),
+                );
+                cases.push(rod_case(params(cells, material, exponent), kernel, steps));
             }
-            // The ratio with its " x" (or "-" without the Maxwell rod's row, under `--only`), so
-            // that no parser of the other tables reads this row.
-            let ratio = base.map_or("-".to_string(), |b| format!("{:.2} x", lo / b));
-            println!("{cells:>7} {name:>11} {lo:9.3} {hi:9.3} {ratio:>14}");
+            let samples = interleave(&mut cases, budget.rounds);
+            black_box(shifts);
+            let medians: Vec<f64> = samples[1..]
+                .iter()
+                .map(|s| median(s.iter().copied()))
+                .collect();
+            let lo = (0..medians.len())
+                .min_by(|&a, &b| medians[a].total_cmp(&medians[b]))
+                .unwrap_or(0);
+            let hi = (0..medians.len())
+                .max_by(|&a, &b| medians[a].total_cmp(&medians[b]))
+                .unwrap_or(0);
+            let ratio = |k: usize| paired(&samples[1 + k], &samples[0]);
+            // The ratios with their " x", so that no parser of the other tables reads this row.
+            println!(
+                "{cells:>7} {law:>11} {:9.3} {:9.3} {:>16}",
+                medians[lo],
+                medians[hi],
+                format!("{:.2}-{:.2} x", ratio(lo), ratio(hi))
+            );
         }
     }
 }
 
 /// The cost of a head mass (its closure runs once per internal step): each material with and
-/// without a 5 kg head, at N = 100 and 1000, AVX2 kernel.
-fn head_mass(budget: f64, reps: usize, only: Option<&str>) {
-    println!("\n# A 5 kg head mass, AVX2 kernel, ns per cell update");
+/// without a 5 kg head, at N = 100 and 1000, AVX2 kernel, interleaved.
+fn head_mass(budget: Budget, only: Option<&str>) {
+    println!("\n# A 5 kg head mass, AVX2 kernel, ns per cell update (interleaved; paired ratio)");
     println!(
-        "{:>7} {:>9} {:>10} {:>10}",
-        "N", "material", "free end", "5 kg head"
+        "{:>7} {:>9} {:>10} {:>10} {:>8}",
+        "N", "material", "free end", "5 kg head", "ratio"
     );
+    let kernel = Kernel::Avx2.supported();
     for cells in [100u32, 1000] {
         for material in Material::ALL {
-            let name = match material {
-                Material::StandardLinearSolid => "SLS".to_string(),
-                m => format!("{m:?}"),
-            };
-            if only.is_some_and(|o| o != name) {
+            let law = name(material, None);
+            if only.is_some_and(|o| o != law) {
                 continue;
             }
-            let free = RodParams {
-                cells,
-                material,
-                ..RodParams::default()
-            };
+            let free = params(cells, material, None);
             let headed = RodParams {
                 head_mass: 5.0,
                 ..free
             };
-            let steps = (budget / f64::from(cells + 1)).max(100.0) as u64;
-            let kernel = Kernel::Avx2.supported();
-            let a = ns_per_cell_update(free, kernel, steps, reps);
-            let b = ns_per_cell_update(headed, kernel, steps, reps);
-            println!("{cells:>7} {name:>9} {a:10.3} {b:10.3}");
+            let steps = budget.steps(cells);
+            let mut cases = vec![
+                rod_case(free, kernel, steps),
+                rod_case(headed, kernel, steps),
+            ];
+            let s = interleave(&mut cases, budget.rounds);
+            let (a, b) = (median(s[0].iter().copied()), median(s[1].iter().copied()));
+            println!(
+                "{cells:>7} {law:>9} {a:10.3} {b:10.3} {:>8}",
+                format!("{:.2} x", paired(&s[1], &s[0]))
+            );
         }
     }
 }

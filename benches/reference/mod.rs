@@ -1,6 +1,7 @@
 //! The plain C reference loops of the scheme (`loops.c`), compiled with gcc at run time into the
 //! target directory and loaded with libloading, timed like the rod, and compared with it.
 
+use super::{interleave, median, paired, rod_case, Budget, Case};
 use std::ffi::c_double;
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -88,22 +89,65 @@ fn compile() -> Result<PathBuf, String> {
     Ok(out)
 }
 
-/// Median ns per cell update of the C loop `run(steps)` over `reps` samples.
-fn median(reps: usize, nodes: usize, steps: usize, mut run: impl FnMut(usize) -> f64) -> f64 {
+/// A C loop as a timed case: `run(steps)` takes `steps` internal steps of `nodes` nodes.
+fn c_case<'a>(nodes: usize, steps: usize, mut run: impl FnMut(usize) -> f64 + 'a) -> Case<'a> {
     run(steps / 4);
-    let mut samples: Vec<f64> = (0..reps)
-        .map(|_| {
-            let start = Instant::now();
-            black_box(run(steps));
-            start.elapsed().as_nanos() as f64 / (steps * nodes) as f64
-        })
-        .collect();
-    samples.sort_by(f64::total_cmp);
-    samples[samples.len() / 2]
+    Box::new(move || {
+        let start = Instant::now();
+        black_box(run(steps));
+        start.elapsed().as_nanos() as f64 / (steps * nodes) as f64
+    })
 }
 
-/// Times the C loops at N = 100 and 1000 and prints them beside the rod's AVX2 kernel.
-pub fn compare(budget: f64, reps: usize) {
+/// The C loop of `material` over the four lattices `fields` as a timed case.
+fn c_loop<'a>(
+    lib: &'a libloading::Library,
+    material: Material,
+    fields: &'a mut [Fields],
+    nodes: usize,
+    steps: usize,
+) -> Result<Case<'a>, String> {
+    let (acc, vel) = fields.split_at_mut(2);
+    let mut acc = [acc[0].lattice(), acc[1].lattice()];
+    let mut vel = [vel[0].lattice(), vel[1].lattice()];
+    if material == Material::Maxwell {
+        // SAFETY: the symbol has the Maxwell signature (loops.c).
+        let f = unsafe { lib.get::<Maxwell>(b"reference_maxwell") }.map_err(|e| e.to_string())?;
+        // SAFETY: four lattices of `nodes` values in each field, alive as long as the case.
+        return Ok(c_case(nodes, steps, move |s| unsafe {
+            f(
+                acc.as_mut_ptr(),
+                vel.as_mut_ptr(),
+                nodes,
+                s,
+                1.8e-3,
+                9e-7,
+                1.5e-7,
+                44.1,
+                1.3e-2,
+            )
+        }));
+    }
+    // SAFETY: the symbol has the SLS signature (loops.c).
+    let f = unsafe { lib.get::<Sls>(b"reference_sls") }.map_err(|e| e.to_string())?;
+    let c = [1.2e-3, 1.2e-3, 0.9992, 1.3e-4, 6.6e-5, 1.8e-2, 0.24];
+    // SAFETY: as above, and `c` holds the seven coefficients.
+    Ok(c_case(nodes, steps, move |s| unsafe {
+        f(
+            acc.as_mut_ptr(),
+            vel.as_mut_ptr(),
+            nodes,
+            s,
+            c.as_ptr(),
+            44.1,
+            1.3e-2,
+        )
+    }))
+}
+
+/// Times the C loops at N = 100 and 1000 beside the rod's AVX2 kernel, the four cases of one N
+/// interleaved (`super::interleave`), and prints the medians and the paired ratios.
+pub fn compare(budget: Budget) {
     let path = match compile() {
         Ok(p) => p,
         Err(e) => {
@@ -120,62 +164,52 @@ pub fn compare(budget: f64, reps: usize) {
             return;
         }
     };
-    println!("\n# Plain C reference loops (gcc -O3 -mavx2 -ffp-contract=off), ns per cell update");
     println!(
-        "{:>7} {:>9} {:>10} {:>10} {:>12}",
-        "N", "material", "C loop", "rod avx2", "rod / C"
+        "\n# Plain C reference loops (gcc -O3 -mavx2 -ffp-contract=off), ns per cell update, \
+         interleaved; rod / C and / Maxwell rod paired"
     );
+    println!(
+        "{:>7} {:>9} {:>10} {:>10} {:>12} {:>10}",
+        "N", "material", "C loop", "rod avx2", "rod / C", "/ Maxwell"
+    );
+    let materials = [Material::Maxwell, Material::StandardLinearSolid];
     for cells in [100u32, 1000] {
         let nodes = cells as usize + 1;
-        let steps = (budget / nodes as f64).max(100.0) as usize;
-        for material in [Material::Maxwell, Material::StandardLinearSolid] {
-            let mut fields: Vec<Fields> = (0..4)
-                .map(|k| Fields::new(nodes, 0.37 + k as f64))
-                .collect();
-            let c_ns = {
-                let mut acc = [fields[0].lattice(), fields[1].lattice()];
-                let mut vel = [fields[2].lattice(), fields[3].lattice()];
-                let (a, v) = (acc.as_mut_ptr(), vel.as_mut_ptr());
-                match material {
-                    Material::Maxwell => {
-                        // SAFETY: the symbol has the Maxwell signature (loops.c).
-                        let f = match unsafe { lib.get::<Maxwell>(b"reference_maxwell") } {
-                            Ok(f) => f,
-                            Err(e) => return println!("# {e}"),
-                        };
-                        // SAFETY: four lattices of `nodes` values in each field, alive here.
-                        median(reps, nodes, steps, |s| unsafe {
-                            f(a, v, nodes, s, 1.8e-3, 9e-7, 1.5e-7, 44.1, 1.3e-2)
-                        })
-                    }
-                    _ => {
-                        // SAFETY: the symbol has the SLS signature (loops.c).
-                        let f = match unsafe { lib.get::<Sls>(b"reference_sls") } {
-                            Ok(f) => f,
-                            Err(e) => return println!("# {e}"),
-                        };
-                        let c = [1.2e-3, 1.2e-3, 0.9992, 1.3e-4, 6.6e-5, 1.8e-2, 0.24];
-                        // SAFETY: as above, and `c` holds the seven coefficients.
-                        median(reps, nodes, steps, |s| unsafe {
-                            f(a, v, nodes, s, c.as_ptr(), 44.1, 1.3e-2)
-                        })
-                    }
-                }
-            };
+        let steps = budget.steps(cells);
+        let mut fields: Vec<Vec<Fields>> = materials
+            .iter()
+            .map(|_| {
+                (0..4)
+                    .map(|k| Fields::new(nodes, 0.37 + k as f64))
+                    .collect()
+            })
+            .collect();
+        let mut cases: Vec<Case> = Vec::new();
+        for (&material, f) in materials.iter().zip(fields.iter_mut()) {
+            match c_loop(&lib, material, f, nodes, steps as usize) {
+                Ok(case) => cases.push(case),
+                Err(e) => return println!("# {e}"),
+            }
             let params = RodParams {
                 cells,
                 material,
                 ..RodParams::default()
             };
-            let kernel = Kernel::Avx2.supported();
-            let rod_ns = super::ns_per_cell_update(params, kernel, steps as u64, reps);
+            cases.push(rod_case(params, Kernel::Avx2.supported(), steps));
+        }
+        let s = interleave(&mut cases, budget.rounds);
+        for (k, material) in materials.iter().enumerate() {
+            let (c, rod) = (&s[2 * k], &s[2 * k + 1]);
             let name = match material {
                 Material::StandardLinearSolid => "SLS".to_string(),
                 m => format!("{m:?}"),
             };
             println!(
-                "{cells:>7} {name:>9} {c_ns:10.3} {rod_ns:10.3} {:12.2}",
-                rod_ns / c_ns
+                "{cells:>7} {name:>9} {:10.3} {:10.3} {:12.2} {:10.2}",
+                median(c.iter().copied()),
+                median(rod.iter().copied()),
+                paired(rod, c),
+                paired(rod, &s[1])
             );
         }
     }

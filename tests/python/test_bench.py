@@ -162,3 +162,12 @@ def test_the_benchmark_command_runs_and_writes_its_report(tmp_path):
     assert results["checks"]["pythonfmu_vs_fmu_held"] <= measure.HELD_JUMP_LIMIT
     assert results["checks"]["numpy_vs_fmu_exact_ramp"] <= 1e-9
     assert {r["cells"] for r in results["rod"]} == {10, 100, 1000, 10000}
+    # Every law's paired ratio to the Maxwell rod, which is 1 against itself in every round.
+    ratios = results["rod_ratios"]
+    assert {(r["cells"], r["material"]) for r in ratios} == {
+        (r["cells"], r["material"]) for r in results["rod"]}
+    for r in ratios:
+        if r["material"] == "Maxwell":
+            assert r["portable"] == 1.0 and r["avx2"] in (None, 1.0)
+        else:
+            assert r["portable"] > 0 and (r["avx2"] is None or r["avx2"] > 0)
