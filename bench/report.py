@@ -359,11 +359,14 @@ def _core_throughput(L, results, img_prefix):
              "in `benches/rod.rs`). The CPU-time figures of the core below (`fmi_host`) are "
              "another measure.")
     L.append("")
-    L.append("| N | material | portable ns/cell | AVX2 ns/cell | CPU per simulated s |")
-    L.append("| ---: | --- | ---: | ---: | ---: |")
+    L.append("| N | material | portable ns/cell | AVX2 ns/cell | / Maxwell rod (paired) | "
+             "CPU per simulated s |")
+    L.append("| ---: | --- | ---: | ---: | ---: | ---: |")
     for r in results["rod"]:
         avx2 = "-" if r["avx2"] is None else f"{r['avx2']:.3f}"
-        L.append(f"| {r['cells']} | {r['material']} | {r['portable']:.3f} | {avx2} | "
+        ratio = paired_ratio(results, r["cells"], r["material"])
+        ratio = "-" if ratio is None else f"{ratio:.2f}"
+        L.append(f"| {r['cells']} | {r['material']} | {r['portable']:.3f} | {avx2} | {ratio} | "
                  f"{_fmt_s(cost_per_sim_second(r))} |")
     ref = results.get("reference_loops", [])
     if ref:
