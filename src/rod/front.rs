@@ -274,6 +274,8 @@ impl Fronts {
             }
         }
         self.len = kept;
+        // Still an upper bound of the amplitudes to come (they never grow), and a tighter one.
+        self.total = self.total_now();
     }
 
     /// The corrections of the internal step from the committed grid time to the next, applied

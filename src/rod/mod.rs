@@ -1875,6 +1875,14 @@ mod tests {
         assert!(rod.fronts.phase.amp[0] == 0.0 && rod.fronts.len == 1);
         rod.advance(1e-3).expect("finite step");
         assert_eq!((rod.fronts.len, rod.fronts.active()), (0, false));
+        // The dropped front's slot is not part of the state: one state, one encoding.
+        let mut bytes = Vec::new();
+        rod.encode_state(&mut bytes);
+        let mut twin = Rod::new(RodParams::default()).expect("valid parameters");
+        twin.decode_state(&bytes).expect("its own state");
+        let mut again = Vec::new();
+        twin.encode_state(&mut again);
+        assert!(bytes == again, "the state re-encodes to other bytes");
     }
 
     /// The corrections from scratch: every remembered corner's first arrival at or after the

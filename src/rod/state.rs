@@ -126,10 +126,21 @@ impl Field for FrontRecords {
     fn put(&self, out: &mut Vec<u8>) {
         self.len.put(out);
         for (k, f) in self.list.iter().enumerate() {
-            for x in [f.m, self.phase.leg[k], self.phase.j[k]] {
+            // The slots past the count may hold dropped fronts (a compaction moves the kept
+            // ones down and leaves the rest): written as zeros, so that a state has one encoding.
+            let used = (k as u64) < self.len;
+            let (ints, floats) = if used {
+                (
+                    [f.m, self.phase.leg[k], self.phase.j[k]],
+                    [f.f, f.jump, self.phase.amp[k]],
+                )
+            } else {
+                ([0; 3], [0.0; 3])
+            };
+            for x in ints {
                 x.put(out);
             }
-            for x in [f.f, f.jump, self.phase.amp[k]] {
+            for x in floats {
                 x.put(out);
             }
         }
