@@ -80,18 +80,19 @@ def material_targets(results):
         r = paired_ratio(results, cells, "SLS")
         if sls is not None and now is not None and r is not None:
             meas = (f"{sls:.2f} ns vs {now:.2f} ns (medians): {r:.2f} x (median of paired "
-                    "samples, the first table)")
+                    "samples, the rod bench's ratio table)")
             if "SLS" in rows and "over_maxwell" in rows["SLS"]:
-                meas += f"; in the reference loops' table {rows['SLS']['over_maxwell']:.2f} x"
+                meas += (f"; in the reference loops' table {rows['SLS']['over_maxwell']:.2f} x (its "
+                         "medians)")
             out.append((f"standard linear solid <= 1.6 x the Maxwell rod per cell update, N = "
                         f"{cells}", meas, _met(r <= 1.6)))
         before = results.get("maxwell_before", {}).get(str(cells))
         if before is not None:
-            was, now = before
+            was, now, ratio = before
             out.append((f"Maxwell rod no slower than before the materials change, N = {cells}",
                         f"{now:.3f} ns vs {was:.3f} ns at commit b163696 (bench/before.sh: one "
-                        f"probe built from both trees, run in alternation, medians): "
-                        f"{now / was:.2f} x", _met(now <= was)))
+                        f"probe built from both trees, run in alternation; medians): {ratio:.2f} x "
+                        "(median of the rounds' ratios)", _met(ratio <= 1.0)))
     return out
 
 
@@ -321,9 +322,10 @@ def _preamble(L, results, img_prefix):
              + (" with local changes" if m["dirty"] else "") + ".")
     L.append("")
     L.append("Every figure is a median over repetitions; each ratio comes from the same run, the "
-             "variants interleaved. Costs are CPU time of the measuring thread or process, which "
-             "other processes on a shared machine do not inflate much (absolute figures still "
-             "vary by some 10 % between runs here; ratios less).")
+             "variants interleaved or sampled next to each other. Costs are CPU time of the "
+             "measuring thread or process, except the core throughput's wall-clock figures (its "
+             "section); absolute figures vary by some 10 % between runs here, and more within a "
+             "run (the machine's drift, below); ratios less.")
     L.append("")
     L.append("Produced by `bench/run.py` (what `cargo xtask bench` runs), which ran:")
     L.append("")
@@ -359,7 +361,7 @@ def _core_throughput(L, results, img_prefix):
              "in `benches/rod.rs`). The CPU-time figures of the core below (`fmi_host`) are "
              "another measure.")
     L.append("")
-    L.append("| N | material | portable ns/cell | AVX2 ns/cell | / Maxwell rod (paired) | "
+    L.append("| N | material | portable ns/cell | AVX2 ns/cell | / Maxwell rod (AVX2, paired) | "
              "CPU per simulated s |")
     L.append("| ---: | --- | ---: | ---: | ---: | ---: |")
     for r in results["rod"]:
@@ -374,7 +376,8 @@ def _core_throughput(L, results, img_prefix):
         L.append("Against a plain C loop of each scheme (`benches/reference/loops.c`, gcc -O3 "
                  "-mavx2 -ffp-contract=off, the same work per node: both pairs, the closures, "
                  "the stress extremes and the strain), and the standard linear solid against the "
-                 "Maxwell rod, in the same run:")
+                 "Maxwell rod, in the same run (rod / C: the median of paired samples; / Maxwell rod: "
+                 "of the medians):")
         L.append("")
         L.append("| N | material | C loop ns/cell | rod AVX2 ns/cell | rod / C | / Maxwell rod |")
         L.append("| ---: | --- | ---: | ---: | ---: | ---: |")

@@ -185,15 +185,21 @@ def run_cargo_benches(out, quick, spine, noop, numpy_fmu, stages):
     before = subprocess.run(["bash", str(HERE / "before.sh")], capture_output=True, text=True,
                             stdin=subprocess.DEVNULL)
     (out / "before.txt").write_text(before.stdout + before.stderr)
+    if before.returncode != 0:
+        log(f"bench/before.sh failed (exit {before.returncode}), no comparison with the build "
+            f"before the materials change: {before.stderr.strip()[-300:]}")
 
 
 def parse_before(text):
-    """The medians of bench/before.sh: {cells: (before, now)} in ns per cell update, or {}."""
+    """bench/before.sh's result: {cells: (before, now, ratio)}, the medians in ns per cell
+    update and the median of the rounds' ratios, or {}."""
     m = re.search(r"medians, ns per cell update: before ([\d.]+) / ([\d.]+), now ([\d.]+) / "
-                  r"([\d.]+)", text)
+                  r"([\d.]+); now / before, the median of the rounds: ([\d.]+) \(N = 100\), "
+                  r"([\d.]+) \(N = 1000\)", text)
     if not m:
         return {}
-    return {"100": (float(m[1]), float(m[3])), "1000": (float(m[2]), float(m[4]))}
+    return {"100": (float(m[1]), float(m[3]), float(m[5])),
+            "1000": (float(m[2]), float(m[4]), float(m[6]))}
 
 
 def extract_fmus(out, spine, noop, numpy_fmu):
@@ -326,7 +332,8 @@ def main(argv=None):
     results["rod_ratios"] = parse_ratios(rod_txt)
     before_txt = out / "before.txt"
     results["maxwell_before"] = parse_before(before_txt.read_text()) if before_txt.exists() else {}
-    commands.append("bash bench/before.sh")
+    if results["maxwell_before"]:
+        commands.append("bash bench/before.sh")
     results["host"] = json.loads((out / "fmi_host.json").read_text())
     times, exact = measure.load_reference(out / "exact_ramp.csv")
     results["reference_points"] = len(times)

@@ -13,10 +13,13 @@
 //! On a shared (virtual) machine the speed of one process changes by up to 1.6 times for
 //! stretches of a fraction of a second to seconds, whatever it runs: one rod timed for a few
 //! seconds in a row shows it. So nothing is timed in one block: every table's cases are
-//! prepared (built and warmed up) first, then sampled in rounds, each round taking one short
-//! sample of every case in turn (from a different first case each round). A figure is the
-//! median of a case's samples; a ratio is the median over the rounds of the ratio of the two
-//! cases' samples in the same round, which both took within a few milliseconds of each other.
+//! prepared (built and warmed up) first, then sampled in rounds (`sample_rounds`): each round
+//! visits every case in turn, and a case compared with another (a law with the linear Maxwell
+//! rod on the same kernel, a head mass with the free end, a rod with its C loop) takes its
+//! sample right next to one of that base's. A figure is the median of a case's samples; a ratio
+//! is the median over the rounds of the ratio of such a pair of samples, taken within tens of
+//! milliseconds of each other. That reduces the drift's share of a ratio; it does not remove
+//! it (two tables of one run still give one ratio some 10 % apart).
 //!
 //! Run: `cargo bench --bench rod` (add `-- --quick` for a short run, `--only NAME` for one
 //! material).
@@ -46,6 +49,8 @@ pub(crate) fn rod_case(params: RodParams, kernel: Kernel, steps: u64) -> Case<'s
     let dt = params.internal_step_size();
     let nodes = f64::from(params.cells + 1);
     rod.advance(dt * steps as f64 / 4.0).expect("finite step");
+    // The velocity pair's deferred steps of the warm-up, before the first timed sample.
+    black_box(rod.outputs());
     Box::new(move || {
         let start = Instant::now();
         rod.advance(black_box(dt * steps as f64))
@@ -56,18 +61,56 @@ pub(crate) fn rod_case(params: RodParams, kernel: Kernel, steps: u64) -> Case<'s
     })
 }
 
-/// The samples of every case over `rounds` rounds: each round samples every case once, in
-/// turn, starting from case `round % len`.
-pub(crate) fn interleave(cases: &mut [Case<'_>], rounds: usize) -> Vec<Vec<f64>> {
+/// Samples taken in rounds, per case: its own, and those of its base taken next to them.
+pub(crate) struct Rounds {
+    pub own: Vec<Vec<f64>>,
+    pub base: Vec<Vec<f64>>,
+}
+
+impl Rounds {
+    /// Case `i`'s samples.
+    pub fn of(&self, i: usize) -> &[f64] {
+        &self.own[i]
+    }
+
+    /// Case `i` over its base: the median of the ratios of the samples taken next to each other.
+    pub fn ratio(&self, i: usize) -> f64 {
+        paired(&self.own[i], &self.base[i])
+    }
+}
+
+/// Samples every case over `rounds` rounds, each case compared with the case `bases[i]` (`i`
+/// itself for a base): each round visits the cases in turn, starting from case `round % len`;
+/// a base takes one sample, any other case one sample right next to one of its base's (the
+/// base first in even rounds, second in odd ones), so that a ratio compares two samples taken
+/// within milliseconds of each other.
+pub(crate) fn sample_rounds(cases: &mut [Case<'_>], bases: &[usize], rounds: usize) -> Rounds {
     let len = cases.len();
-    let mut samples = vec![Vec::with_capacity(rounds); len];
+    assert_eq!(bases.len(), len);
+    let mut r = Rounds {
+        own: vec![Vec::with_capacity(rounds); len],
+        base: vec![Vec::with_capacity(rounds); len],
+    };
     for round in 0..rounds {
         for k in 0..len {
             let i = (round + k) % len;
-            samples[i].push(cases[i]());
+            let b = bases[i];
+            if b == i {
+                r.own[i].push(cases[i]());
+                continue;
+            }
+            let (x, y) = if round % 2 == 0 {
+                let y = cases[b]();
+                (cases[i](), y)
+            } else {
+                let x = cases[i]();
+                (x, cases[b]())
+            };
+            r.own[i].push(x);
+            r.base[i].push(y);
         }
     }
-    samples
+    r
 }
 
 /// The median of `values` (not empty).
@@ -137,7 +180,7 @@ fn main() {
         }
     };
     println!(
-        "# Rod core throughput (median of {} interleaved samples, ns per cell update)",
+        "# Rod core throughput (median of {} samples in rounds, ns per cell update)",
         budget.rounds
     );
     println!(
@@ -198,7 +241,8 @@ struct Row {
     ratio_avx2: Option<f64>,
 }
 
-/// Every law at N = `cells` on both kernels, interleaved (the linear Maxwell rod among them).
+/// Every law at N = `cells` on both kernels, in rounds, each next to the linear Maxwell rod on
+/// its kernel.
 fn throughput(cells: u32, laws: &[(Material, Option<f64>)], budget: Budget) -> Vec<Row> {
     let steps = budget.steps(cells);
     let avx2 = Kernel::Avx2 <= Kernel::detect();
@@ -213,23 +257,31 @@ fn throughput(cells: u32, laws: &[(Material, Option<f64>)], budget: Budget) -> V
             cases.push(rod_case(params(cells, material, exponent), kernel, steps));
         }
     }
-    let samples = interleave(&mut cases, budget.rounds);
     let per = kernels.len();
     let base = laws
         .iter()
         .position(|&(m, x)| m == Material::Maxwell && x.is_none())
         .expect("the Maxwell rod is measured");
+    // Case `law * per + kernel` against the Maxwell rod on the same kernel.
+    let bases: Vec<usize> = (0..cases.len()).map(|c| base * per + c % per).collect();
+    let r = sample_rounds(&mut cases, &bases, budget.rounds);
     laws.iter()
         .enumerate()
         .map(|(i, &(material, exponent))| {
-            let s = |k: usize| &samples[i * per + k];
-            let b = |k: usize| &samples[base * per + k];
+            let ratio = |k: usize| {
+                let c = i * per + k;
+                if bases[c] == c {
+                    1.0
+                } else {
+                    r.ratio(c)
+                }
+            };
             Row {
                 name: name(material, exponent),
-                portable: median(s(0).iter().copied()),
-                avx2: avx2.then(|| median(s(1).iter().copied())),
-                ratio_portable: paired(s(0), b(0)),
-                ratio_avx2: avx2.then(|| paired(s(1), b(1))),
+                portable: median(r.of(i * per).iter().copied()),
+                avx2: avx2.then(|| median(r.of(i * per + 1).iter().copied())),
+                ratio_portable: ratio(0),
+                ratio_avx2: avx2.then(|| ratio(1)),
             }
         })
         .collect()
@@ -289,15 +341,16 @@ fn rate_dependence(tables: &[(u32, Vec<Row>)]) {
 
 /// The cost per cell update over heap layouts: where the allocator puts the rod's 10 to 24
 /// arrays decides how often a load and an earlier store a multiple of 4 KiB apart stall each
-/// other (4K aliasing). Before each rod, a set of other allocations of a given count shifts
-/// its arrays; the eight rods of one law are sampled in rounds with the linear Maxwell rod of
-/// the first layout. The table gives the smallest and the largest median over the layouts
-/// (AVX2 kernel), and the paired ratios of those two layouts to that Maxwell rod.
+/// other (4K aliasing). Before each rod, a further set of allocations of a given count (kept
+/// alive, so the shifts add up) moves its arrays; the eight rods of one law, all alive at once,
+/// are sampled in rounds, each next to a linear Maxwell rod built first. The table gives the
+/// smallest and the largest median over the layouts (AVX2 kernel; the spread includes the
+/// sampling's own noise), and the paired ratios of those two layouts to that Maxwell rod.
 fn heap_layouts(budget: Budget, only: Option<&str>) {
     let kernel = Kernel::Avx2.supported();
     println!(
         "\n# Heap layouts: {kernel:?} kernel, ns per cell update, smallest and largest median \
-         over 8 layouts, interleaved"
+         over 8 layouts, in rounds"
     );
     println!(
         "{:>7} {:>11} {:>9} {:>9} {:>16}",
@@ -330,11 +383,11 @@ fn heap_layouts(budget: Budget, only: Option<&str>) {
                 );
                 cases.push(rod_case(params(cells, material, exponent), kernel, steps));
             }
-            let samples = interleave(&mut cases, budget.rounds);
+            let bases = vec![0; cases.len()];
+            let r = sample_rounds(&mut cases, &bases, budget.rounds);
             black_box(shifts);
-            let medians: Vec<f64> = samples[1..]
-                .iter()
-                .map(|s| median(s.iter().copied()))
+            let medians: Vec<f64> = (1..cases.len())
+                .map(|k| median(r.of(k).iter().copied()))
                 .collect();
             let lo = (0..medians.len())
                 .min_by(|&a, &b| medians[a].total_cmp(&medians[b]))
@@ -342,7 +395,7 @@ fn heap_layouts(budget: Budget, only: Option<&str>) {
             let hi = (0..medians.len())
                 .max_by(|&a, &b| medians[a].total_cmp(&medians[b]))
                 .unwrap_or(0);
-            let ratio = |k: usize| paired(&samples[1 + k], &samples[0]);
+            let ratio = |k: usize| r.ratio(1 + k);
             // The ratios with their " x", so that no parser of the other tables reads this row.
             println!(
                 "{cells:>7} {law:>11} {:9.3} {:9.3} {:>16}",
@@ -355,9 +408,9 @@ fn heap_layouts(budget: Budget, only: Option<&str>) {
 }
 
 /// The cost of a head mass (its closure runs once per internal step): each material with and
-/// without a 5 kg head, at N = 100 and 1000, AVX2 kernel, interleaved.
+/// without a 5 kg head, at N = 100 and 1000, AVX2 kernel, in rounds.
 fn head_mass(budget: Budget, only: Option<&str>) {
-    println!("\n# A 5 kg head mass, AVX2 kernel, ns per cell update (interleaved; paired ratio)");
+    println!("\n# A 5 kg head mass, AVX2 kernel, ns per cell update (in rounds; paired ratio)");
     println!(
         "{:>7} {:>9} {:>10} {:>10} {:>8}",
         "N", "material", "free end", "5 kg head", "ratio"
@@ -379,11 +432,14 @@ fn head_mass(budget: Budget, only: Option<&str>) {
                 rod_case(free, kernel, steps),
                 rod_case(headed, kernel, steps),
             ];
-            let s = interleave(&mut cases, budget.rounds);
-            let (a, b) = (median(s[0].iter().copied()), median(s[1].iter().copied()));
+            let r = sample_rounds(&mut cases, &[0, 0], budget.rounds);
+            let (a, b) = (
+                median(r.of(0).iter().copied()),
+                median(r.of(1).iter().copied()),
+            );
             println!(
                 "{cells:>7} {law:>9} {a:10.3} {b:10.3} {:>8}",
-                format!("{:.2} x", paired(&s[1], &s[0]))
+                format!("{:.2} x", r.ratio(1))
             );
         }
     }

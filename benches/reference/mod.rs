@@ -1,7 +1,7 @@
 //! The plain C reference loops of the scheme (`loops.c`), compiled with gcc at run time into the
 //! target directory and loaded with libloading, timed like the rod, and compared with it.
 
-use super::{interleave, median, paired, rod_case, Budget, Case};
+use super::{median, rod_case, sample_rounds, Budget, Case};
 use std::ffi::c_double;
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -145,8 +145,9 @@ fn c_loop<'a>(
     }))
 }
 
-/// Times the C loops at N = 100 and 1000 beside the rod's AVX2 kernel, the four cases of one N
-/// interleaved (`super::interleave`), and prints the medians and the paired ratios.
+/// Times the C loops at N = 100 and 1000 beside the rod's AVX2 kernel, each rod next to its C
+/// loop in rounds (`super::sample_rounds`), and prints the medians, the paired ratio to the C
+/// loop and the ratio of the medians to the Maxwell rod.
 pub fn compare(budget: Budget) {
     let path = match compile() {
         Ok(p) => p,
@@ -166,7 +167,7 @@ pub fn compare(budget: Budget) {
     };
     println!(
         "\n# Plain C reference loops (gcc -O3 -mavx2 -ffp-contract=off), ns per cell update, \
-         interleaved; rod / C and / Maxwell rod paired"
+         in rounds; rod / C paired, / Maxwell of the medians"
     );
     println!(
         "{:>7} {:>9} {:>10} {:>10} {:>12} {:>10}",
@@ -197,9 +198,11 @@ pub fn compare(budget: Budget) {
             };
             cases.push(rod_case(params, Kernel::Avx2.supported(), steps));
         }
-        let s = interleave(&mut cases, budget.rounds);
+        // Each rod against its C loop.
+        let r = sample_rounds(&mut cases, &[0, 0, 2, 2], budget.rounds);
+        let maxwell = median(r.of(1).iter().copied());
         for (k, material) in materials.iter().enumerate() {
-            let (c, rod) = (&s[2 * k], &s[2 * k + 1]);
+            let (c, rod) = (r.of(2 * k), r.of(2 * k + 1));
             let name = match material {
                 Material::StandardLinearSolid => "SLS".to_string(),
                 m => format!("{m:?}"),
@@ -208,8 +211,8 @@ pub fn compare(budget: Budget) {
                 "{cells:>7} {name:>9} {:10.3} {:10.3} {:12.2} {:10.2}",
                 median(c.iter().copied()),
                 median(rod.iter().copied()),
-                paired(rod, c),
-                paired(rod, &s[1])
+                r.ratio(2 * k + 1),
+                median(rod.iter().copied()) / maxwell
             );
         }
     }
