@@ -35,8 +35,8 @@ use viscoelastic_spine::rod::{Kernel, Material, Rod, RodParams};
 /// One timed case: each call takes one sample and returns its ns per cell update.
 pub(crate) type Case<'a> = Box<dyn FnMut() -> f64 + 'a>;
 
-/// A rod of `params` on `kernel` under a 4.5 g input reached by a 50 ms ramp (no jump: the
-/// cost of a jump's front is `benches/jumps.rs`'), warmed up (caches, branch predictor), whose
+/// A rod of `params` on `kernel` under a 4.5 g input reached by a 50 ms ramp (no jump, so no
+/// jump's front: `benches/jumps.rs` times those), warmed up (caches, branch predictor), whose
 /// samples span `steps` internal steps in one communication step each: the per-step work is
 /// what is measured, not the per-communication-point work.
 pub(crate) fn rod_case(params: RodParams, kernel: Kernel, steps: u64) -> Case<'static> {
@@ -120,7 +120,7 @@ pub(crate) fn median(values: impl IntoIterator<Item = f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// The median over the rounds of `a`'s sample over `b`'s in the same round.
+/// The median of the ratios `a[k] / b[k]` (samples taken next to each other).
 pub(crate) fn paired(a: &[f64], b: &[f64]) -> f64 {
     median(a.iter().zip(b).map(|(x, y)| x / y))
 }
