@@ -61,8 +61,6 @@ def first_reaching(rows, target):
     return None
 
 
-
-
 def material_targets(results):
     """Issue 12's rows: each rod against its plain C loop and the standard linear solid against
     the Maxwell rod (same run), the Maxwell rod against its figure before the change."""
@@ -72,7 +70,7 @@ def material_targets(results):
         rows = {r["material"]: r for r in ref if r["cells"] == cells}
         for m in ("Maxwell", "SLS"):
             if m in rows:
-                r = rows[m].get("rod_over_c", rows[m]["rod"] / rows[m]["c_loop"])
+                r = rows[m]["rod_over_c"]
                 out.append((f"{m} rod no slower than its plain C loop, N = {cells}",
                             f"{rows[m]['rod']:.2f} ns vs {rows[m]['c_loop']:.2f} ns (medians): "
                             f"{r:.2f} x (median of paired samples)", _met(r <= 1.0)))
@@ -81,7 +79,7 @@ def material_targets(results):
         if sls is not None and now is not None and r is not None:
             meas = (f"{sls:.2f} ns vs {now:.2f} ns (medians): {r:.2f} x (median of paired "
                     "samples, the rod bench's ratio table)")
-            if "SLS" in rows and "over_maxwell" in rows["SLS"]:
+            if "SLS" in rows:
                 meas += (f"; in the reference loops' table {rows['SLS']['over_maxwell']:.2f} x (its "
                          "medians)")
             out.append((f"standard linear solid <= 1.6 x the Maxwell rod per cell update, N = "
@@ -355,10 +353,10 @@ def _core_throughput(L, results, img_prefix):
              "is `ns x (N + 1) x N c / L`: it grows as N^2 since `dt` shrinks with `dx`. This "
              "bench times wall-clock time. On this shared machine the speed of a process drifts "
              "by up to 1.6 times for stretches of a fraction of a second to seconds, so the bench "
-             "prepares every case of a table first and then samples them in rounds, one short "
-             "sample of each case per round: a figure is the median of a case's samples, a ratio "
-             "the median over the rounds of the two cases' ratio in the same round (the method "
-             "in `benches/rod.rs`). The CPU-time figures of the core below (`fmi_host`) are "
+             "prepares every case of a table first and then samples them in rounds, each compared "
+             "case right next to the case it is compared with: a figure is the median of a case's "
+             "samples, a ratio the median of those adjacent samples' ratios (the method in "
+             "`benches/rod.rs`). The CPU-time figures of the core below (`fmi_host`) are "
              "another measure.")
     L.append("")
     L.append("| N | material | portable ns/cell | AVX2 ns/cell | / Maxwell rod (AVX2, paired) | "
@@ -382,11 +380,8 @@ def _core_throughput(L, results, img_prefix):
         L.append("| N | material | C loop ns/cell | rod AVX2 ns/cell | rod / C | / Maxwell rod |")
         L.append("| ---: | --- | ---: | ---: | ---: | ---: |")
         for r in ref:
-            mx = next(x["rod"] for x in ref if x["cells"] == r["cells"] and x["material"] == "Maxwell")
-            over_c = r.get("rod_over_c", r["rod"] / r["c_loop"])
-            over_mx = r.get("over_maxwell", r["rod"] / mx)
             L.append(f"| {r['cells']} | {r['material']} | {r['c_loop']:.3f} | {r['rod']:.3f} | "
-                     f"{over_c:.2f} | {over_mx:.2f} |")
+                     f"{r['rod_over_c']:.2f} | {r['over_maxwell']:.2f} |")
     steps = results["host"].get("core_internal_step_ns", {})
     if steps:
         L.append("")

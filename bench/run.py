@@ -76,8 +76,8 @@ def parse_rod(text):
 
 def parse_reference(text):
     """Rows of the rod bench's reference-loop table: N, material, the plain C loop's and the
-    rod's AVX2 ns per cell update (medians), and the paired ratios rod / C loop and rod / the
-    Maxwell rod."""
+    rod's AVX2 ns per cell update (medians), the paired ratio rod / C loop and the ratio of the
+    medians rod / the Maxwell rod."""
     rows = []
     for line in text.splitlines():
         m = re.match(r"\s*(\d+)\s+(Maxwell|SLS)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)\s*$",
